@@ -1,0 +1,48 @@
+# cgcivl: dataset generation -> training per cell -> evaluation -> Parquet -> Table 1.
+#   snakemake --cores 2 table1                                   (default scale, config/config.yaml)
+#   snakemake --cores 2 --configfile config/smoke.yaml table1    (CI scale, minutes)
+import sys
+from pathlib import Path
+
+from snakemake.utils import min_version, validate
+
+min_version("9.0")
+
+
+# The default config only when none is given: a `configfile:` directive would be deep-merged *under* a
+# --configfile, leaking default-scale overrides into the smoke and paper scales.
+if not config:
+
+    configfile: "config/config.yaml"
+
+
+validate(config, str(Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml"))
+
+from cgcivl import config as C  # noqa: E402
+
+try:
+    C.check_semantics(config)
+except C.ConfigError as err:
+    sys.exit(f"error: {err}")
+
+NAME = config["name"]
+RESULTS = f"results/{NAME}"
+FIGS = f"paper_figs/{NAME}"
+CELLS = C.cells(config)
+
+
+wildcard_constraints:
+    dataset="|".join(d.replace(".", r"\.") for d in C.dataset_protocols()),
+    method="[a-z]+",
+    variant="[A-Za-z0-9_.]+",
+    seed=r"\d+",
+
+
+rule all:
+    input:
+        expand(f"{FIGS}/table1.{{ext}}", ext=["md", "csv", "tex"]),
+
+
+include: "workflow/rules/datasets.smk"
+include: "workflow/rules/train.smk"
+include: "workflow/rules/report.smk"

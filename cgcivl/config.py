@@ -1,0 +1,205 @@
+"""Load, validate and resolve run configurations.
+
+A config file (config/config.yaml, smoke.yaml, paper.yaml) says *what* to run: methods, datasets, seeds,
+scale. Hyperparameters are data beside it: OGBench's defaults per method (config/agents.yaml), OGBench's
+per-dataset flags (config/per_dataset.yaml) and the collection protocol (config/datasets.yaml). One cell
+(method x dataset x variant x seed) resolves to one flat dict, layered in this order, later wins:
+
+    agents.yaml[method] < per_dataset.yaml[dataset][method] < overrides.all < overrides[method]
+"""
+from __future__ import annotations
+
+import copy
+import hashlib
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import jsonschema
+import yaml
+
+REPO_ROOT = Path(__file__).resolve().parent.parent
+CONFIG_DIR = REPO_ROOT / "config"
+SCHEMA_PATH = REPO_ROOT / "workflow" / "schemas" / "config.schema.yaml"
+
+# Run-level keys merged into every cell so that a cell's dict says everything its job depends on.
+RUN_KEYS = ("log_interval", "eval_interval")
+
+
+class ConfigError(ValueError):
+    """A configuration that must not start a run; the message names the key and what is allowed."""
+
+
+@dataclass(frozen=True)
+class Cell:
+    method: str
+    dataset: str
+    variant: str
+    seed: int
+
+    @property
+    def run_dir(self) -> str:
+        return f"runs/{self.method}/{self.dataset}/{self.variant}/seed{self.seed}"
+
+
+def _load_yaml(path: Path) -> dict:
+    with open(path) as f:
+        return yaml.safe_load(f)
+
+
+def agent_defaults() -> dict:
+    return _load_yaml(CONFIG_DIR / "agents.yaml")
+
+
+def per_dataset_overrides() -> dict:
+    return _load_yaml(CONFIG_DIR / "per_dataset.yaml")
+
+
+def dataset_protocols() -> dict:
+    return _load_yaml(CONFIG_DIR / "datasets.yaml")
+
+
+def schema() -> dict:
+    return _load_yaml(SCHEMA_PATH)
+
+
+def _format_path(path) -> str:
+    return ".".join(str(p) for p in path) or "<top level>"
+
+
+def _apply_defaults(node_schema: dict, instance: dict, root: dict) -> None:
+    """Fill `default` values of object properties, recursively (as snakemake.utils.validate does)."""
+    for key, sub in node_schema.get("properties", {}).items():
+        if "$ref" in sub:
+            sub = _resolve_ref(root, sub["$ref"])
+        if key not in instance and "default" in sub:
+            instance[key] = copy.deepcopy(sub["default"])
+        if isinstance(instance.get(key), dict) and sub.get("type") == "object":
+            _apply_defaults(sub, instance[key], root)
+
+
+def _resolve_ref(root: dict, ref: str) -> dict:
+    node = root
+    for part in ref.lstrip("#/").split("/"):
+        node = node[part]
+    return node
+
+
+def validate_schema(cfg: dict) -> dict:
+    """Validate `cfg` against the JSON schema, fill defaults, and return it (a copy)."""
+    cfg = copy.deepcopy(cfg)
+    root = schema()
+    validator = jsonschema.Draft202012Validator(root)
+    errors = sorted(validator.iter_errors(cfg), key=lambda e: list(e.absolute_path))
+    if errors:
+        lines = [f"  {_format_path(e.absolute_path)}: {e.message}" for e in errors]
+        raise ConfigError("invalid configuration:\n" + "\n".join(lines))
+    _apply_defaults(root, cfg, root)
+    return cfg
+
+
+def check_semantics(cfg: dict) -> None:
+    """Checks a JSON schema cannot express: cross-field rules and keys per method."""
+    run = cfg["run"]
+    if run["eval_interval"] % run["log_interval"]:
+        raise ConfigError(
+            f"run.eval_interval={run['eval_interval']} must be a multiple of "
+            f"run.log_interval={run['log_interval']}"
+        )
+    defaults = agent_defaults()
+    overrides = cfg.get("overrides", {})
+    known_anywhere = set().union(*(set(v) for v in defaults.values())) | {"eval_episodes"}
+    for key in overrides.get("all", {}):
+        if key not in known_anywhere:
+            raise ConfigError(f"overrides.all.{key}: no method has this hyperparameter")
+    for method, block in overrides.items():
+        if method == "all":
+            continue
+        allowed = sorted(set(defaults[method]) | {"eval_episodes"})
+        for key in block:
+            if key not in allowed:
+                raise ConfigError(
+                    f"overrides.{method}.{key}: not a hyperparameter of {method}; allowed: {allowed}"
+                )
+    for cell in cells(cfg):
+        hp = resolve(cfg, cell)
+        _check_goal_probabilities(cell, hp)
+        if hp["train_steps"] % run["eval_interval"]:
+            raise ConfigError(
+                f"train_steps={hp['train_steps']} of {cell.method} on {cell.dataset} must be a multiple of "
+                f"run.eval_interval={run['eval_interval']}"
+            )
+        if hp["train_steps"] // run["eval_interval"] < cfg["eval"]["final_evals"]:
+            raise ConfigError(
+                f"eval.final_evals={cfg['eval']['final_evals']} exceeds the "
+                f"{hp['train_steps'] // run['eval_interval']} evaluations of {cell.method} on {cell.dataset}"
+            )
+
+
+def _check_goal_probabilities(cell: Cell, hp: dict) -> None:
+    for prefix in ("value", "actor"):
+        keys = [f"{prefix}_p_curgoal", f"{prefix}_p_trajgoal", f"{prefix}_p_randomgoal"]
+        if not all(k in hp for k in keys):
+            continue
+        total = sum(hp[k] for k in keys)
+        if abs(total - 1.0) > 1e-6:
+            raise ConfigError(
+                f"{cell.method} on {cell.dataset}: {' + '.join(keys)} = {total:g}, must sum to 1"
+            )
+
+
+def load(cfg: dict | str | Path) -> dict:
+    """Validate a config (a dict or a YAML path): schema, defaults, then semantic checks."""
+    if not isinstance(cfg, dict):
+        path = Path(cfg)
+        if not path.exists():
+            raise ConfigError(f"config file {path} does not exist")
+        cfg = _load_yaml(path)
+    cfg = validate_schema(cfg)
+    check_semantics(cfg)
+    return cfg
+
+
+def cells(cfg: dict) -> list[Cell]:
+    """Every training cell of a config, in a stable order."""
+    return [
+        Cell(method, dataset, variant, seed)
+        for method in cfg["methods"]
+        for dataset in cfg["datasets"]
+        for variant in cfg["variants"]
+        for seed in cfg["seeds"]
+    ]
+
+
+def resolve(cfg: dict, cell: Cell) -> dict:
+    """The flat hyperparameter dict of one cell (seed excluded: seeds share hyperparameters)."""
+    defaults = agent_defaults()[cell.method]
+    hp = dict(defaults)
+    hp.update(per_dataset_overrides()[cell.dataset][cell.method])
+    overrides = cfg.get("overrides", {})
+    hp.update({k: v for k, v in overrides.get("all", {}).items() if k in hp})
+    hp.update(overrides.get(cell.method, {}))
+    hp.update({k: cfg["run"][k] for k in RUN_KEYS})
+    hp["final_evals"] = cfg["eval"]["final_evals"]
+    hp["eval_tasks"] = list(cfg["eval"]["tasks"])
+    return dict(sorted(hp.items()))
+
+
+def dataset_protocol(cfg: dict, dataset: str) -> dict:
+    """The collection protocol of `dataset` at this config's scale."""
+    proto = dict(dataset_protocols()[dataset])
+    scale = cfg["data"]["episode_scale"]
+    full = proto["num_train_episodes"]
+    proto["num_train_episodes"] = max(1, round(full * scale))
+    # OGBench collects num_train_episodes // 10 validation episodes; at least one so the file exists
+    # with content at tiny scales.
+    proto["num_val_episodes"] = max(1, proto["num_train_episodes"] // 10)
+    proto["seed"] = cfg["data"]["seed"]
+    proto["dataset"] = dataset
+    return proto
+
+
+def digest(obj) -> str:
+    """A short stable hash of a JSON-serialisable object (the config hash recorded with results)."""
+    blob = json.dumps(obj, sort_keys=True, separators=(",", ":")).encode()
+    return hashlib.sha256(blob).hexdigest()[:16]

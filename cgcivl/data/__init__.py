@@ -1,0 +1,1 @@
+"""Datasets in OGBench's format: generation per family, validation, loading."""

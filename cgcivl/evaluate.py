@@ -1,0 +1,69 @@
+"""Evaluation on OGBench's tasks: all episodes of a task side by side, one batched policy call per step.
+
+Each episode is seeded on its own (NumPy's global RNG, which OGBench's maze envs use for start and goal
+noise, the action space and the env), from (run seed, training step, task, episode), so an episode's
+outcome does not depend on how many run beside it. Actions are the policy's deterministic actions clipped
+to [-1, 1]; success is `info['success']` at the episode's end.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+
+def make_eval_env(dataset: str):
+    import ogbench
+
+    return ogbench.make_env_and_datasets(dataset, env_only=True)
+
+
+def episode_seed(run_seed: int, step: int, task_id: int, episode: int) -> int:
+    return int(np.random.SeedSequence([run_seed, step, task_id, episode]).generate_state(1)[0])
+
+
+def reset_seeded(env, seed: int, task_id: int):
+    np.random.seed(seed)
+    env.action_space.seed(seed)
+    return env.reset(seed=seed, options=dict(task_id=task_id))
+
+
+class Evaluator:
+    """Holds `num_episodes` envs of one dataset's eval env; `run` plays every configured task."""
+
+    def __init__(self, dataset: str, num_episodes: int, tasks):
+        self.dataset = dataset
+        self.tasks = list(tasks)
+        self.envs = [make_eval_env(dataset) for _ in range(num_episodes)]
+
+    def run_task(self, policy, task_id: int, run_seed: int, step: int) -> list[dict]:
+        """`policy(observations [K, d], goals [K, d]) -> actions [K, a]`, called with all K episodes every
+        step (finished ones repeat their last observation, so the batch shape never changes)."""
+        obs, goals = [], []
+        for k, env in enumerate(self.envs):
+            ob, info = reset_seeded(env, episode_seed(run_seed, step, task_id, k), task_id)
+            obs.append(ob)
+            goals.append(info["goal"])
+        obs, goals = np.asarray(obs, np.float32), np.asarray(goals, np.float32)
+        done = np.zeros(len(self.envs), bool)
+        success = np.zeros(len(self.envs), bool)
+        length = np.zeros(len(self.envs), np.int64)
+        while not done.all():
+            actions = np.clip(np.asarray(policy(obs, goals)), -1.0, 1.0)
+            for k in np.flatnonzero(~done):
+                ob, _, terminated, truncated, info = self.envs[k].step(actions[k])
+                obs[k] = ob
+                length[k] += 1
+                if terminated or truncated:
+                    done[k] = True
+                    success[k] = bool(info["success"])
+        return [{"task_id": task_id, "episode": k, "success": float(success[k]), "episode_length": int(length[k])}
+                for k in range(len(self.envs))]
+
+    def run(self, policy, run_seed: int, step: int) -> list[dict]:
+        rows = []
+        for task_id in self.tasks:
+            rows.extend(self.run_task(policy, task_id, run_seed, step))
+        return rows
+
+    def close(self):
+        for env in self.envs:
+            env.close()

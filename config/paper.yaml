@@ -1,0 +1,26 @@
+# The paper's protocol: OGBench's full dataset sizes, the agents' published hyperparameters untouched,
+# 8 seeds, evaluation every 100k steps with 50 episodes per task, the mean of the last three
+# evaluations as a run's number. Meant for a GPU cluster (workflow/profiles/slurm).
+name: paper
+methods: [gcivl]
+datasets:
+  - pointmaze-medium-navigate-v0
+  - pointmaze-large-navigate-v0
+  - pointmaze-giant-navigate-v0
+  - pointmaze-medium-stitch-v0
+  - pointmaze-large-stitch-v0
+  - pointmaze-giant-stitch-v0
+variants: [default]
+seeds: [0, 1, 2, 3, 4, 5, 6, 7]
+data:
+  episode_scale: 1.0
+  seed: 0
+run:
+  log_interval: 5000
+  eval_interval: 100000
+  train_threads: 4
+  progress: true
+eval:
+  tasks: [1, 2, 3, 4, 5]
+  final_evals: 3
+overrides: {}

@@ -1,0 +1,25 @@
+# CI scale: minutes on 2 CPU cores. Tiny datasets, tiny networks, few steps: it checks that the whole
+# pipeline runs and its numbers are wired through, not that the methods learn.
+name: smoke
+methods: [gcivl]
+datasets: [pointmaze-medium-navigate-v0, pointmaze-medium-stitch-v0]
+variants: [default]
+seeds: [0, 1]
+data:
+  episode_scale: 0.01     # 10 of 1000 navigate episodes, 50 of 5000 stitch episodes
+  seed: 0
+run:
+  log_interval: 250
+  eval_interval: 500
+  train_threads: 1
+  progress: true
+eval:
+  tasks: [1, 2, 3, 4, 5]
+  final_evals: 1
+overrides:
+  all:
+    train_steps: 1000
+    batch_size: 256
+    value_hidden_dims: [64, 64]
+    actor_hidden_dims: [64, 64]
+    eval_episodes: 2

@@ -1,0 +1,119 @@
+import copy
+import csv
+import io as _io
+
+import pytest
+import yaml
+
+from cgcivl import config as C
+from cgcivl import plan
+from conftest import REPO
+
+
+def smoke():
+    return yaml.safe_load((REPO / "config" / "smoke.yaml").read_text())
+
+
+@pytest.mark.parametrize("name", ["config.yaml", "smoke.yaml", "paper.yaml"])
+def test_every_config_file_is_valid(name):
+    cfg = C.load(REPO / "config" / name)
+    assert C.cells(cfg)
+
+
+def rejected(cfg) -> str:
+    with pytest.raises(C.ConfigError) as err:
+        C.load(cfg)
+    return str(err.value)
+
+
+def test_unknown_top_level_key_is_named():
+    cfg = smoke()
+    cfg["trian"] = {}
+    assert "'trian' was unexpected" in rejected(cfg)
+
+
+def test_unknown_method_names_value_and_allowed():
+    cfg = smoke()
+    cfg["methods"] = ["gcivl", "sac"]
+    msg = rejected(cfg)
+    assert "methods.1" in msg and "'sac' is not one of ['gcivl']" in msg
+
+
+def test_unknown_dataset_lists_allowed():
+    cfg = smoke()
+    cfg["datasets"] = ["pointmaze-tiny-navigate-v0"]
+    msg = rejected(cfg)
+    assert "datasets.0" in msg and "pointmaze-medium-navigate-v0" in msg
+
+
+@pytest.mark.parametrize("key, value, where", [
+    ("train_steps", -5, "overrides.all.train_steps"),
+    ("eval_episodes", 0, "overrides.all.eval_episodes"),
+    ("discount", 1.5, "overrides.all.discount"),
+    ("value_p_trajgoal", 1.2, "overrides.all.value_p_trajgoal"),
+    ("learning_rate", 0.1, "overrides.all"),
+])
+def test_out_of_range_hyperparameters(key, value, where):
+    cfg = smoke()
+    cfg["overrides"]["all"][key] = value
+    assert where in rejected(cfg)
+
+
+def test_empty_seed_list():
+    cfg = smoke()
+    cfg["seeds"] = []
+    assert "seeds" in rejected(cfg)
+
+
+def test_eval_interval_must_divide():
+    cfg = smoke()
+    cfg["run"]["eval_interval"] = 300
+    assert "run.eval_interval=300 must be a multiple of run.log_interval=250" in rejected(cfg)
+
+
+def test_goal_probabilities_must_sum_to_one():
+    cfg = smoke()
+    cfg["overrides"]["gcivl"] = {"value_p_curgoal": 0.5}
+    assert "must sum to 1" in rejected(cfg)
+
+
+def test_layering_order():
+    cfg = smoke()
+    cfg["overrides"]["gcivl"] = {"alpha": 3.0}
+    cfg = C.load(cfg)
+    navigate = C.resolve(cfg, C.Cell("gcivl", "pointmaze-medium-navigate-v0", "default", 0))
+    stitch = C.resolve(cfg, C.Cell("gcivl", "pointmaze-medium-stitch-v0", "default", 0))
+    assert navigate["alpha"] == 3.0                      # method override beats per-dataset flag
+    assert navigate["value_hidden_dims"] == [64, 64]     # `all` beats OGBench's default
+    assert navigate["actor_p_trajgoal"] == 1.0 and stitch["actor_p_trajgoal"] == 0.5  # per-dataset flag
+    assert navigate["expectile"] == 0.9                  # OGBench default untouched
+    paper = C.load(REPO / "config" / "paper.yaml")
+    giant = C.resolve(paper, C.Cell("gcivl", "pointmaze-giant-stitch-v0", "default", 0))
+    assert giant["discount"] == 0.995 and giant["train_steps"] == 1_000_000 and giant["batch_size"] == 1024
+
+
+def test_dataset_protocol_scales_episodes():
+    cfg = C.load(smoke())
+    proto = C.dataset_protocol(cfg, "pointmaze-medium-stitch-v0")
+    assert proto["num_train_episodes"] == 50 and proto["num_val_episodes"] == 5
+    assert proto["max_episode_steps"] == 201 and proto["action_noise"] == 0.5
+    paper = C.load(REPO / "config" / "paper.yaml")
+    assert C.dataset_protocol(paper, "pointmaze-giant-navigate-v0")["num_train_episodes"] == 500
+
+
+def test_plan_prints_every_cell(capsys):
+    assert plan.main(["--configfile", str(REPO / "config" / "smoke.yaml")]) == 0
+    rows = list(csv.DictReader(_io.StringIO(capsys.readouterr().out)))
+    assert len(rows) == 4
+    assert list(rows[0])[:5] == ["method", "dataset", "variant", "seed", "train_steps"]
+    assert {"batch_size", "value_hidden_dims", "value_p_randomgoal", "actor_p_trajgoal"} <= set(rows[0])
+    assert rows[0]["value_hidden_dims"] == "[64, 64]" and rows[0]["train_steps"] == "1000"
+
+
+def test_plan_reports_bad_config(tmp_path, capsys):
+    cfg = smoke()
+    cfg["methods"] = ["nope"]
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump(cfg))
+    assert plan.main(["--configfile", str(bad)]) == 2
+    assert "'nope' is not one of" in capsys.readouterr().err

@@ -1,0 +1,83 @@
+"""The Snakemake workflow end to end at smoke scale, in a copy of the repository's tracked files."""
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import yaml
+
+from conftest import REPO
+
+SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+TRACKED = ["Snakefile", "table1", "config", "workflow"]
+
+
+@pytest.fixture(scope="module")
+def workdir(tmp_path_factory):
+    root = tmp_path_factory.mktemp("wf")
+    for name in TRACKED:
+        src = REPO / name
+        (shutil.copytree if src.is_dir() else shutil.copy)(src, root / name)
+    return root
+
+
+def snakemake(workdir, *args, check=True):
+    proc = subprocess.run([*SNAKEMAKE, *args], cwd=workdir, capture_output=True, text=True)
+    if check and proc.returncode != 0:
+        raise AssertionError(f"snakemake {' '.join(args)} failed:\n{proc.stdout[-3000:]}\n{proc.stderr[-5000:]}")
+    return proc
+
+
+@pytest.mark.parametrize("configfile", [None, "config/smoke.yaml", "config/paper.yaml"])
+def test_dry_run_with_every_config(workdir, configfile):
+    args = ["-n", "--cores", "2"] + (["--configfile", configfile] if configfile else []) + ["table1"]
+    out = snakemake(workdir, *args).stdout
+    name = yaml.safe_load((REPO / (configfile or "config/config.yaml")).read_text())["name"]
+    assert f"paper_figs/{name}/table1.md" in out
+
+
+def test_bad_config_stops_before_any_job(workdir):
+    bad = yaml.safe_load((REPO / "config" / "smoke.yaml").read_text())
+    bad["seeds"] = []
+    bad["methods"] = ["gcivl", "dqn"]
+    (workdir / "bad.yaml").write_text(yaml.safe_dump(bad))
+    proc = snakemake(workdir, "--cores", "2", "table1", "--configfile", "bad.yaml", check=False)
+    assert proc.returncode != 0
+    text = proc.stdout + proc.stderr
+    assert "'dqn' is not one of ['gcivl']" in text
+    assert not (workdir / "results" / "smoke").exists()
+
+
+def test_smoke_workflow_end_to_end(workdir):
+    snakemake(workdir, "--cores", "2", "--configfile", "config/smoke.yaml", "table1")
+    figs = workdir / "paper_figs" / "smoke"
+    table = pd.read_csv(figs / "table1.csv")
+    ran = table[table.status == "run"]
+    assert set(ran.method) == {"gcivl"}
+    assert set(ran.dataset) == {"pointmaze-medium-navigate-v0", "pointmaze-medium-stitch-v0"}
+    assert (ran.n_seeds == 2).all() and ran.success_mean.between(0, 100).all()
+    assert ran.paper_mean.notna().all()
+    assert "not run" in (figs / "table1.md").read_text()
+
+    run_dir = workdir / "results" / "smoke" / "runs" / "gcivl" / "pointmaze-medium-stitch-v0" / "default" / "seed1"
+    evals = pd.read_parquet(run_dir / "eval.parquet")
+    assert len(evals) == 2 * 5 * 2  # evaluations x tasks x episodes
+    assert set(evals.columns) >= {"method", "dataset", "variant", "seed", "step", "task_id", "episode",
+                                  "success", "episode_length"}
+    run = json.loads((run_dir / "run.json").read_text())
+    assert run["cell"]["seed"] == 1 and run["hyperparameters"]["batch_size"] == 256
+    assert "git_commit" in run and run["versions"]["jax"]
+    train = pd.read_parquet(run_dir / "train.parquet")
+    assert list(train.step) == [250, 500, 750, 1000] and train.value_loss.notna().all()
+
+    # Same config and seed again: byte-identical Parquet.
+    first = (run_dir / "eval.parquet").read_bytes(), (run_dir / "train.parquet").read_bytes()
+    finished = run["finished"], run["wall_time_s"]
+    snakemake(workdir, "--cores", "2", "--configfile", "config/smoke.yaml", "--forcerun", "train",
+              "--allowed-rules", "train", "--", str(run_dir.relative_to(workdir) / "eval.parquet"))
+    rerun = json.loads((run_dir / "run.json").read_text())
+    assert (rerun["finished"], rerun["wall_time_s"]) != finished  # it did train again
+    assert ((run_dir / "eval.parquet").read_bytes(), (run_dir / "train.parquet").read_bytes()) == first

@@ -1,0 +1,25 @@
+# One training job per cell: method x dataset x variant x seed. The cell's resolved hyperparameters are
+# the rule's params, so changing one hyperparameter re-runs exactly the cells it reaches.
+
+
+def cell_of(w):
+    return C.Cell(w.method, w.dataset, w.variant, int(w.seed))
+
+
+rule train:
+    input:
+        dataset=f"{RESULTS}/datasets/{{dataset}}.npz",
+    output:
+        eval=f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/eval.parquet",
+        train=f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/train.parquet",
+        run=f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/run.json",
+    params:
+        hp=lambda w: C.resolve(config, cell_of(w)),
+        progress=config["run"]["progress"],
+    threads: config["run"]["train_threads"]
+    resources:
+        mem_mb=6000,
+        runtime=24 * 60,
+        gpu=0,
+    script:
+        "../scripts/train.py"

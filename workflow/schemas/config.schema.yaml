@@ -1,0 +1,145 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: cgcivl run configuration
+description: >
+  One scale of the pipeline (smoke, default, paper). Validated before any job starts, by the Snakefile
+  (snakemake.utils.validate) and by `python -m cgcivl.plan`. Hyperparameters per method and dataset are
+  not set here but in config/agents.yaml and config/per_dataset.yaml; `overrides` scales them.
+type: object
+additionalProperties: false
+required: [name, methods, datasets, seeds, data, run, eval]
+properties:
+  name:
+    description: outputs go to results/<name>/ and paper_figs/<name>/
+    type: string
+    pattern: "^[A-Za-z0-9_.-]+$"
+  methods:
+    description: methods to train
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {enum: [gcivl]}
+  datasets:
+    description: datasets to generate and train on
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items:
+      enum:
+        - pointmaze-medium-navigate-v0
+        - pointmaze-large-navigate-v0
+        - pointmaze-giant-navigate-v0
+        - pointmaze-medium-stitch-v0
+        - pointmaze-large-stitch-v0
+        - pointmaze-giant-stitch-v0
+  variants:
+    description: "`default` is the paper's main setting; ablations name theirs"
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {enum: [default]}
+    default: [default]
+  seeds:
+    description: training seeds; each is one cell per method x dataset x variant
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {type: integer, minimum: 0}
+  data:
+    type: object
+    additionalProperties: false
+    required: [episode_scale, seed]
+    properties:
+      episode_scale:
+        description: >
+          fraction of OGBench's training episodes to collect (1.0 = the protocol's full size); at least one
+          training and one validation episode are always collected
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+      seed:
+        description: seed of dataset collection (one dataset per config, shared by all training seeds)
+        type: integer
+        minimum: 0
+  run:
+    type: object
+    additionalProperties: false
+    required: [log_interval, eval_interval]
+    properties:
+      log_interval:
+        description: gradient steps per compiled chunk; training metrics are averaged over a chunk
+        type: integer
+        minimum: 1
+      eval_interval:
+        description: gradient steps between evaluations; a multiple of log_interval
+        type: integer
+        minimum: 1
+      train_threads:
+        description: CPU threads per training job (XLA intra-op threads)
+        type: integer
+        minimum: 1
+        default: 1
+      progress:
+        description: show a progress bar with steps/s on stderr
+        type: boolean
+        default: true
+  eval:
+    type: object
+    additionalProperties: false
+    required: [tasks, final_evals]
+    properties:
+      tasks:
+        description: OGBench evaluation task ids
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 1, maximum: 5}
+      final_evals:
+        description: >
+          a run's final success is the mean over its last `final_evals` evaluations (OGBench: the last 3,
+          at 800k, 900k and 1M steps)
+        type: integer
+        minimum: 1
+  overrides:
+    description: >
+      hyperparameter overrides on top of OGBench's defaults and per-dataset flags: `all` applies to every
+      method that has the key, `<method>` to that method only
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      all: {$ref: "#/$defs/hyperparameters"}
+      gcivl: {$ref: "#/$defs/hyperparameters"}
+$defs:
+  hidden_dims:
+    type: array
+    minItems: 1
+    items: {type: integer, minimum: 1}
+  probability:
+    type: number
+    minimum: 0
+    maximum: 1
+  hyperparameters:
+    type: object
+    additionalProperties: false
+    properties:
+      train_steps: {type: integer, minimum: 1}
+      batch_size: {type: integer, minimum: 1}
+      lr: {type: number, exclusiveMinimum: 0}
+      discount: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      tau: {type: number, exclusiveMinimum: 0, maximum: 1}
+      expectile: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      alpha: {type: number, minimum: 0}
+      layer_norm: {type: boolean}
+      const_std: {type: boolean}
+      gc_negative: {type: boolean}
+      value_hidden_dims: {$ref: "#/$defs/hidden_dims"}
+      actor_hidden_dims: {$ref: "#/$defs/hidden_dims"}
+      value_p_curgoal: {$ref: "#/$defs/probability"}
+      value_p_trajgoal: {$ref: "#/$defs/probability"}
+      value_p_randomgoal: {$ref: "#/$defs/probability"}
+      value_geom_sample: {type: boolean}
+      actor_p_curgoal: {$ref: "#/$defs/probability"}
+      actor_p_trajgoal: {$ref: "#/$defs/probability"}
+      actor_p_randomgoal: {$ref: "#/$defs/probability"}
+      actor_geom_sample: {type: boolean}
+      eval_episodes: {type: integer, minimum: 1}
