@@ -94,3 +94,168 @@ def expectile_loss(adv, diff, expectile):
 def polyak_update(target, online, tau):
     """target <- tau * online + (1 - tau) * target, leaf by leaf."""
     return jax.tree_util.tree_map(lambda t, o: tau * o + (1.0 - tau) * t, target, online)
+
+
+class Scalar(nn.Module):
+    """One learned scalar parameter (e.g. QRL's log Lagrange multiplier, IQE's raw mixing weight)."""
+    init_value: float = 0.0
+
+    @nn.compact
+    def __call__(self):
+        return self.param("value", lambda _: jnp.asarray(self.init_value, jnp.float32))
+
+
+# ---------------------------------------------------------------------------------------------------
+# Interval quasimetric embedding (IQE; Wang & Isola, 2022), the quasimetric head of QRL and CGCIVL.
+#
+# Latents x, y in R^(k*l) are read as k components of l intervals: interval j of component i is
+# [x_ij, max(x_ij, y_ij)]. A component's distance is the total length of the union of its intervals;
+# d(x, y) = a * max_i d_i + (1 - a) * mean_i d_i with a = sigmoid(learned weight).
+#
+# `interval_union_length` is exact and needs no argsort or gather. The union of a component's intervals
+# is a set of disjoint blocks, so its length is sum(block ends) - sum(block starts). Interval j's start
+# opens a block iff no other non-empty interval m covers it (a_m <= a_j < b_m, equal starts broken by
+# index); its end closes one iff no other non-empty interval covers it (a_m < b_j <= b_m, equal ends broken
+# by index). Both tests are dense [l, l] comparisons per component. The masks carry no gradient, so the
+# length is linear in the endpoints given the masks: the backward pass is two selects, where autodiff
+# through a sort (or through a sorting network's chain of min/max) costs several times the forward.
+# ---------------------------------------------------------------------------------------------------
+
+
+def union_endpoint_masks(starts, ends):
+    """(is_block_start, is_block_end) per interval, each [..., l] bool (ends >= starts)."""
+    l = starts.shape[-1]
+    idx = jnp.arange(l)
+    m_first = idx[:, None] < idx[None, :]  # [m, j]: m has the lower index
+    nonempty = ends > starts
+    other = nonempty[..., :, None] & (idx[:, None] != idx[None, :])
+    a_m, a_j = starts[..., :, None], starts[..., None, :]
+    b_m, b_j = ends[..., :, None], ends[..., None, :]
+    start_covered = other & ((a_m < a_j) | ((a_m == a_j) & m_first)) & (a_j < b_m)
+    end_covered = other & (a_m < b_j) & ((b_m > b_j) | ((b_m == b_j) & m_first))
+    return nonempty & ~start_covered.any(-2), nonempty & ~end_covered.any(-2)
+
+
+def interval_union_length(starts, ends):
+    """Total length of the union of intervals [starts_j, ends_j] over the last axis (ends >= starts)."""
+    is_start, is_end = union_endpoint_masks(jax.lax.stop_gradient(starts), jax.lax.stop_gradient(ends))
+    return jnp.sum(jnp.where(is_end, ends, 0.0) - jnp.where(is_start, starts, 0.0), axis=-1)
+
+
+def iqe_components(x, y, dim_per_component: int):
+    """Per-component IQE distances, shape [..., k], for latents x, y of shape [..., k * dim_per_component]."""
+    shape = (*x.shape[:-1], x.shape[-1] // dim_per_component, dim_per_component)
+    xs, ys = x.reshape(shape), y.reshape(shape)
+    return interval_union_length(xs, jnp.maximum(xs, ys))
+
+
+def iqe(x, y, dim_per_component: int, mix):
+    """The IQE quasimetric d(x, y) with max-mean mixing weight `mix` in [0, 1]."""
+    d = iqe_components(x, y, dim_per_component)
+    return mix * d.max(-1) + (1.0 - mix) * d.mean(-1)
+
+
+def iqe_components_sorted(x, y, dim_per_component: int):
+    """OGBench's (and QRL's) formulation of the same per-component distances: argsort the 2l endpoints,
+    gather each one's +-1 coverage step (only for intervals with x < y), cumulative-sum the coverage, and
+    add up the endpoints where coverage switches on or off. The reference for tests and the benchmark;
+    not used in training."""
+    shape = (*x.shape[:-1], x.shape[-1] // dim_per_component, dim_per_component)
+    x, y = x.reshape(shape), y.reshape(shape)
+    valid = x < y
+    xy = jnp.concatenate([x, y], axis=-1)
+    order = jnp.argsort(xy, axis=-1)
+    sorted_xy = jnp.take_along_axis(xy, order, axis=-1)
+    steps = jnp.take_along_axis(valid, order % dim_per_component, axis=-1) * jnp.where(order < dim_per_component, -1, 1)
+    uncovered_sign = (jnp.cumsum(steps, axis=-1) < 0) * -1.0  # -1 while covered
+    switches = jnp.concatenate([uncovered_sign[..., :1], uncovered_sign[..., 1:] - uncovered_sign[..., :-1]], axis=-1)
+    return (sorted_xy * switches).sum(-1)
+
+
+class GCIQEValue(nn.Module):
+    """Quasimetric distance d(s, g) = IQE(phi(s), phi(g)) with an MLP encoder phi. `encode` gives phi;
+    `distance` takes latents directly (QRL's latent dynamics needs both)."""
+    hidden_dims: Sequence[int]
+    latent_dim: int
+    dim_per_component: int = 8
+    layer_norm: bool = True
+
+    def setup(self):
+        self.phi = MLP((*self.hidden_dims, self.latent_dim), activate_final=False, layer_norm=self.layer_norm)
+        self.raw_mix = Scalar(0.0)
+
+    def encode(self, observations):
+        return self.phi(observations)
+
+    def distance(self, z_s, z_g):
+        return iqe(z_s, z_g, self.dim_per_component, jax.nn.sigmoid(self.raw_mix()))
+
+    def __call__(self, observations, goals):
+        return self.distance(self.encode(observations), self.encode(goals))
+
+
+class GCBilinearValue(nn.Module):
+    """Contrastive critic f(s, [a], g) = phi([s; a]) . psi(g) / sqrt(latent_dim), an ensemble of `num_ensemble`.
+    Returns (f, phi, psi) with the ensemble on the leading axis; CRL's Q is exp(f)."""
+    hidden_dims: Sequence[int]
+    latent_dim: int
+    layer_norm: bool = True
+    num_ensemble: int = 2
+
+    @nn.compact
+    def __call__(self, observations, goals, actions=None):
+        mlp_cls = ensemble(MLP, self.num_ensemble)
+        dims = (*self.hidden_dims, self.latent_dim)
+        sa = observations if actions is None else jnp.concatenate([observations, actions], axis=-1)
+        phi = mlp_cls(dims, activate_final=False, layer_norm=self.layer_norm)(sa)
+        psi = mlp_cls(dims, activate_final=False, layer_norm=self.layer_norm)(goals)
+        f = (phi * psi).sum(-1) / jnp.sqrt(self.latent_dim)
+        return f, phi, psi
+
+
+def ddpgbc_actor_loss(q, log_prob, alpha):
+    """DDPG+BC: maximise Q normalised by its mean magnitude (no gradient through the scale), plus
+    alpha-weighted behaviour cloning. Returns (loss, q_loss, bc_loss)."""
+    q_loss = -q.mean() / jax.lax.stop_gradient(jnp.abs(q).mean() + 1e-6)
+    bc_loss = -(alpha * log_prob).mean()
+    return q_loss + bc_loss, q_loss, bc_loss
+
+
+def length_normalize(x):
+    """Scale to norm sqrt(dim) (HIQL's subgoal representations live on this sphere). The floor on the norm
+    only matters for an exactly zero vector (an all-zero input through zero-bias layers), which would
+    otherwise give 0 / 0."""
+    norm = jnp.sqrt(jnp.maximum(jnp.sum(x**2, axis=-1, keepdims=True), 1e-24))  # finite gradient at 0 too
+    return x / norm * jnp.sqrt(x.shape[-1])
+
+
+class GoalRep(nn.Module):
+    """HIQL's subgoal representation phi([s; g]): an MLP to `rep_dim`, length-normalised."""
+    hidden_dims: Sequence[int]
+    rep_dim: int
+    layer_norm: bool = True
+
+    @nn.compact
+    def __call__(self, observations, goals):
+        x = MLP((*self.hidden_dims, self.rep_dim), activate_final=False, layer_norm=self.layer_norm)(
+            jnp.concatenate([observations, goals], axis=-1))
+        return length_normalize(x)
+
+
+class RepGCValue(nn.Module):
+    """V(s, g) = MLP([s; phi([s; g])]), a twin ensemble over the MLP, with its own goal representation phi
+    (HIQL's value; the low-level actor reads the same phi)."""
+    hidden_dims: Sequence[int]
+    rep_dim: int
+    layer_norm: bool = True
+    num_ensemble: int = 2
+
+    def setup(self):
+        self.goal_rep = GoalRep(self.hidden_dims, self.rep_dim, self.layer_norm)
+        self.value = GCValue(self.hidden_dims, self.layer_norm, self.num_ensemble)
+
+    def rep(self, observations, goals):
+        return self.goal_rep(observations, goals)
+
+    def __call__(self, observations, goals):
+        return self.value(observations, self.goal_rep(observations, goals))

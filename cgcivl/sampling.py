@@ -100,20 +100,38 @@ class BatchSpec:
     value: GoalSpec
     actor: GoalSpec
     gc_negative: bool
+    subgoal_steps: int | None = None  # set for hierarchical agents (HIQL, CGCIVL)
 
     @classmethod
     def from_hp(cls, hp: dict) -> "BatchSpec":
         return cls(hp["batch_size"], GoalSpec.from_hp(hp, "value"), GoalSpec.from_hp(hp, "actor"),
-                   hp["gc_negative"])
+                   hp["gc_negative"], hp.get("subgoal_steps"))
+
+
+def hierarchical_goal_idxs(key, data: GCData, idxs, spec: GoalSpec, subgoal_steps: int) -> dict:
+    """OGBench's HGCDataset. Low level: the state `subgoal_steps` ahead (clipped to the trajectory end).
+    High level: a goal from the trajectory's future (p = 1 - p_random) or a random state, and as target the
+    state `subgoal_steps` ahead on the way to that goal (for a random goal: `subgoal_steps` ahead)."""
+    k_future, k_random, k_pick = jax.random.split(key, 3)
+    end = data.traj_end[idxs]
+    low = jnp.minimum(idxs + subgoal_steps, end)
+    traj_goal = future_idxs(k_future, data, idxs, spec)
+    random_goal = jax.random.randint(k_random, idxs.shape, 0, data.size, dtype=idxs.dtype)
+    pick_random = jax.random.uniform(k_pick, idxs.shape) < spec.p_randomgoal
+    return {
+        "low_actor_goal_idxs": low,
+        "high_actor_goal_idxs": jnp.where(pick_random, random_goal, traj_goal),
+        "high_actor_target_idxs": jnp.where(pick_random, low, jnp.minimum(idxs + subgoal_steps, traj_goal)),
+    }
 
 
 def sample_batch(key, data: GCData, spec: BatchSpec) -> dict:
-    k_idx, k_value, k_actor = jax.random.split(key, 3)
+    k_idx, k_value, k_actor, k_hier = jax.random.split(key, 4)
     idxs = jax.random.randint(k_idx, (spec.batch_size,), 0, data.size, dtype=jnp.int32)
     value_goal_idxs = sample_goal_idxs(k_value, data, idxs, spec.value)
     actor_goal_idxs = sample_goal_idxs(k_actor, data, idxs, spec.actor)
     success = (idxs == value_goal_idxs).astype(jnp.float32)
-    return {
+    batch = {
         "observations": data.observations[idxs],
         "next_observations": data.next_observations[idxs],
         "actions": data.actions[idxs],
@@ -125,3 +143,9 @@ def sample_batch(key, data: GCData, spec: BatchSpec) -> dict:
         "value_goal_idxs": value_goal_idxs,
         "actor_goal_idxs": actor_goal_idxs,
     }
+    if spec.subgoal_steps is not None:
+        hier = hierarchical_goal_idxs(k_hier, data, idxs, spec.actor, spec.subgoal_steps)
+        batch.update(hier)
+        for name, rows in hier.items():
+            batch[name.replace("_idxs", "s")] = data.observations[rows]
+    return batch

@@ -75,6 +75,7 @@ qrl:
   discount: 0.99
   eps: 0.05
   gc_negative: false
+  iqe_dim_per_component: 8  # OGBench's QRL: 512-dim latent = 64 components of 8 intervals
   latent_dim: 512
   layer_norm: true
   lr: 0.0003
@@ -87,6 +88,7 @@ qrl:
   value_p_trajgoal: 0.0
 crl:
   actor_geom_sample: false
+  actor_log_q: true  # OGBench's CRL default: the DDPG+BC term maximises log Q (not in the defaults JSON)
   actor_hidden_dims: [512, 512, 512]
   actor_loss: ddpgbc
   actor_p_curgoal: 0.0

@@ -1,7 +1,7 @@
 # CI scale: minutes on 2 CPU cores. Tiny datasets, tiny networks, few steps: it checks that the whole
 # pipeline runs and its numbers are wired through, not that the methods learn.
 name: smoke
-methods: [gcivl]
+methods: [gcbc, gcivl, gciql, qrl, crl, hiql]
 datasets: [pointmaze-medium-navigate-v0, pointmaze-medium-stitch-v0]
 variants: [default]
 seeds: [0, 1]
@@ -22,4 +22,5 @@ overrides:
     batch_size: 256
     value_hidden_dims: [64, 64]
     actor_hidden_dims: [64, 64]
+    latent_dim: 64          # QRL's and CRL's latent (512 at paper scale)
     eval_episodes: 2

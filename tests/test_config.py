@@ -36,7 +36,7 @@ def test_unknown_method_names_value_and_allowed():
     cfg = smoke()
     cfg["methods"] = ["gcivl", "sac"]
     msg = rejected(cfg)
-    assert "methods.1" in msg and "'sac' is not one of ['gcivl']" in msg
+    assert "methods.1" in msg and "'sac' is not one of ['gcbc', 'gcivl', 'gciql', 'qrl', 'crl', 'hiql']" in msg
 
 
 def test_unknown_dataset_lists_allowed():
@@ -104,10 +104,13 @@ def test_dataset_protocol_scales_episodes():
 def test_plan_prints_every_cell(capsys):
     assert plan.main(["--configfile", str(REPO / "config" / "smoke.yaml")]) == 0
     rows = list(csv.DictReader(_io.StringIO(capsys.readouterr().out)))
-    assert len(rows) == 4
+    assert len(rows) == 6 * 2 * 2
     assert list(rows[0])[:5] == ["method", "dataset", "variant", "seed", "train_steps"]
     assert {"batch_size", "value_hidden_dims", "value_p_randomgoal", "actor_p_trajgoal"} <= set(rows[0])
-    assert rows[0]["value_hidden_dims"] == "[64, 64]" and rows[0]["train_steps"] == "1000"
+    gcivl = next(r for r in rows if r["method"] == "gcivl")
+    assert gcivl["value_hidden_dims"] == "[64, 64]" and gcivl["train_steps"] == "1000"
+    gcbc = next(r for r in rows if r["method"] == "gcbc")
+    assert gcbc["value_hidden_dims"] == "" and gcbc["actor_hidden_dims"] == "[64, 64]"  # GCBC has no value net
 
 
 def test_plan_reports_bad_config(tmp_path, capsys):

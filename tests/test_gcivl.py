@@ -8,7 +8,8 @@ import pytest
 from cgcivl import config as C
 from cgcivl import nets, sampling
 from cgcivl.agents import make_agent
-from cgcivl.agents.gcivl import awr_weight, expectile_td_loss
+from cgcivl.agents.common import awr_weight
+from cgcivl.agents.gcivl import expectile_td_loss
 from cgcivl.train import train_chunk
 from conftest import chain_dataset
 

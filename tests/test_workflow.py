@@ -47,7 +47,7 @@ def test_bad_config_stops_before_any_job(workdir):
     proc = snakemake(workdir, "--cores", "2", "table1", "--configfile", "bad.yaml", check=False)
     assert proc.returncode != 0
     text = proc.stdout + proc.stderr
-    assert "'dqn' is not one of ['gcivl']" in text
+    assert "'dqn' is not one of" in text
     assert not (workdir / "results" / "smoke").exists()
 
 
@@ -56,7 +56,7 @@ def test_smoke_workflow_end_to_end(workdir):
     figs = workdir / "paper_figs" / "smoke"
     table = pd.read_csv(figs / "table1.csv")
     ran = table[table.status == "run"]
-    assert set(ran.method) == {"gcivl"}
+    assert set(ran.method) == {"gcbc", "gcivl", "gciql", "qrl", "crl", "hiql"}
     assert set(ran.dataset) == {"pointmaze-medium-navigate-v0", "pointmaze-medium-stitch-v0"}
     assert (ran.n_seeds == 2).all() and ran.success_mean.between(0, 100).all()
     assert ran.paper_mean.notna().all()

@@ -1,7 +1,12 @@
 """One file per method; each exposes a class with pure `init`, `update`, `act` over a state pytree."""
+from cgcivl.agents.crl import CRL
+from cgcivl.agents.gcbc import GCBC
+from cgcivl.agents.gciql import GCIQL
 from cgcivl.agents.gcivl import GCIVL
+from cgcivl.agents.hiql import HIQL
+from cgcivl.agents.qrl import QRL
 
-AGENTS = {"gcivl": GCIVL}
+AGENTS = {"gcbc": GCBC, "gcivl": GCIVL, "gciql": GCIQL, "qrl": QRL, "crl": CRL, "hiql": HIQL}
 
 
 def make_agent(method: str, hp: dict, action_dim: int):

@@ -1,6 +1,6 @@
 """GCIVL: goal-conditioned implicit V-learning (Park et al., 2023), as OGBench runs it.
 
-Value: twin V(s, g) with a Polyak target. Expectile TD regression (Eq. 11 without CGCIVL's penalty): each
+Value: twin V(s, g) with a Polyak target. Expectile TD regression (Eq. 11, without CGCIVL's penalty): each
 member i regresses onto its own target q_i = r + gamma * m * V_target_i(s', g), weighted by the expectile
 of the advantage computed from the target network, adv = r + gamma * m * min_i V_target_i(s', g)
 - mean_i V_target_i(s, g).
@@ -10,15 +10,11 @@ mean of the twin values (no gradient), on goals from the actor's goal distributi
 """
 from __future__ import annotations
 
-from typing import NamedTuple
-
 import jax
-import jax.numpy as jnp
 import optax
 
 from cgcivl import nets
-
-AWR_MAX_WEIGHT = 100.0
+from cgcivl.agents.common import State, apply_gradients, awr_weight, clip_actions, init_state
 
 
 def expectile_td_loss(v, v_target, next_v_target, rewards, masks, discount, expectile):
@@ -31,18 +27,6 @@ def expectile_td_loss(v, v_target, next_v_target, rewards, masks, discount, expe
     return nets.expectile_loss(adv, q - v, expectile).mean(1).sum()
 
 
-def awr_weight(adv, alpha):
-    """Advantage-weighted regression weight exp(alpha * adv), clipped at AWR_MAX_WEIGHT."""
-    return jnp.minimum(jnp.exp(alpha * adv), AWR_MAX_WEIGHT)
-
-
-class State(NamedTuple):
-    params: dict
-    target_params: dict
-    opt_state: optax.OptState
-    step: jax.Array
-
-
 class GCIVL:
     """Pure functions over a `State`; `hp` is the cell's resolved hyperparameter dict."""
 
@@ -53,13 +37,12 @@ class GCIVL:
         self.optimizer = optax.adam(hp["lr"])
 
     def init(self, key, observations, goals) -> State:
-        k_value, k_actor = jax.random.split(key)
+        k_value, k_actor, k_state = jax.random.split(key, 3)
         params = {
             "value": self.value_net.init(k_value, observations, goals)["params"],
             "actor": self.actor_net.init(k_actor, observations, goals)["params"],
         }
-        target = {"value": jax.tree_util.tree_map(jnp.copy, params["value"])}  # own buffers: the state is donated
-        return State(params, target, self.optimizer.init(params), jnp.zeros((), jnp.int32))
+        return init_state(k_state, params, ("value",), self.optimizer)
 
     def value(self, value_params, observations, goals):
         return self.value_net.apply({"params": value_params}, observations, goals)
@@ -74,6 +57,7 @@ class GCIVL:
         return loss, {"value_loss": loss, "v_mean": v.mean(), "v_max": v.max(), "v_min": v.min()}
 
     def actor_loss(self, actor_params, value_params, batch):
+        """AWR on V's one-step advantage (the flat counterpart of Eq. 15)."""
         v = self.value(value_params, batch["observations"], batch["actor_goals"]).mean(0)
         next_v = self.value(value_params, batch["next_observations"], batch["actor_goals"]).mean(0)
         adv = jax.lax.stop_gradient(next_v - v)
@@ -84,18 +68,14 @@ class GCIVL:
         return loss, {"actor_loss": loss, "adv": adv.mean(), "bc_log_prob": log_prob.mean(),
                       "mse": ((mean - batch["actions"]) ** 2).mean()}
 
-    def total_loss(self, params, target_params, batch):
+    def total_loss(self, params, target_params, batch, rng):
         value_loss, value_info = self.value_loss(params["value"], target_params["value"], batch)
         actor_loss, actor_info = self.actor_loss(params["actor"], jax.lax.stop_gradient(params["value"]), batch)
         return value_loss + actor_loss, {**value_info, **actor_info}
 
     def update(self, state: State, batch) -> tuple[State, dict]:
-        grads, info = jax.grad(self.total_loss, has_aux=True)(state.params, state.target_params, batch)
-        updates, opt_state = self.optimizer.update(grads, state.opt_state, state.params)
-        params = optax.apply_updates(state.params, updates)
-        target = {"value": nets.polyak_update(state.target_params["value"], params["value"], self.hp["tau"])}
-        return State(params, target, opt_state, state.step + 1), info
+        return apply_gradients(state, self.total_loss, batch, self.optimizer, self.hp["tau"])
 
     def act(self, params, observations, goals, key, temperature=0.0):
         mean, log_std = self.actor_net.apply({"params": params["actor"]}, observations, goals)
-        return jnp.clip(nets.gaussian_sample(key, mean, log_std, temperature), -1.0, 1.0)
+        return clip_actions(nets.gaussian_sample(key, mean, log_std, temperature))

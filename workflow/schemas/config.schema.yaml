@@ -17,7 +17,7 @@ properties:
     type: array
     minItems: 1
     uniqueItems: true
-    items: {enum: [gcivl]}
+    items: {enum: [gcbc, gcivl, gciql, qrl, crl, hiql]}
   datasets:
     description: datasets to generate and train on
     type: array
@@ -108,7 +108,12 @@ properties:
     default: {}
     properties:
       all: {$ref: "#/$defs/hyperparameters"}
+      gcbc: {$ref: "#/$defs/hyperparameters"}
       gcivl: {$ref: "#/$defs/hyperparameters"}
+      gciql: {$ref: "#/$defs/hyperparameters"}
+      qrl: {$ref: "#/$defs/hyperparameters"}
+      crl: {$ref: "#/$defs/hyperparameters"}
+      hiql: {$ref: "#/$defs/hyperparameters"}
 $defs:
   hidden_dims:
     type: array
@@ -143,3 +148,14 @@ $defs:
       actor_p_randomgoal: {$ref: "#/$defs/probability"}
       actor_geom_sample: {type: boolean}
       eval_episodes: {type: integer, minimum: 1}
+      actor_loss: {enum: [ddpgbc, awr]}
+      actor_log_q: {type: boolean}
+      latent_dim: {type: integer, minimum: 1}
+      iqe_dim_per_component: {type: integer, minimum: 1}
+      quasimetric_type: {enum: [iqe]}
+      eps: {type: number, exclusiveMinimum: 0}
+      rep_dim: {type: integer, minimum: 1}
+      subgoal_steps: {type: integer, minimum: 1}
+      high_alpha: {type: number, minimum: 0}
+      low_alpha: {type: number, minimum: 0}
+      low_actor_rep_grad: {type: boolean}

@@ -1,0 +1,114 @@
+"""QRL: quasimetric RL (Wang et al., 2023), as OGBench runs it.
+
+Value: a quasimetric distance d(s, g) = IQE(phi(s), phi(g)) (V = -d). Maximise distances to random goals
+under the constraint that one-step distances stay at most 1: with OGBench's loss shaping,
+    L_d = E[100 softplus(5 - d(s, g) / 100)] + lambda * E[relu(d(s, s') - 1)^2],
+and the dual variable lambda = exp(log_lambda) ascends on lambda * (eps - E[relu(d(s, s') - 1)^2]).
+Latent dynamics: phi(s') ~ phi(s) + f([phi(s); a]), trained on the symmetrised latent distance.
+Actor by DDPG+BC (OGBench's default) through the latent dynamics, Q(s, a, g) = -d(phi(s) + f, phi(g)),
+or by AWR on -d.
+"""
+from __future__ import annotations
+
+import jax
+import jax.numpy as jnp
+import optax
+
+from cgcivl import nets
+from cgcivl.agents.common import State, apply_gradients, awr_weight, clip_actions, init_state, policy_actions
+
+
+def qrl_value_losses(d_neg, d_pos, lam, eps):
+    """OGBench's shaped QRL objective: (value loss, dual loss, one-step penalty).
+    value = mean 100 softplus(5 - d_neg / 100) + sg(lam) * mean relu(d_pos - 1)^2;
+    dual = lam * (eps - sg(mean relu(d_pos - 1)^2)), so lam grows while the constraint is violated."""
+    d_neg_loss = (100.0 * jax.nn.softplus(5.0 - d_neg / 100.0)).mean()
+    d_pos_loss = (jax.nn.relu(d_pos - 1.0) ** 2).mean()
+    value_loss = d_neg_loss + d_pos_loss * jax.lax.stop_gradient(lam)
+    lam_loss = lam * (eps - jax.lax.stop_gradient(d_pos_loss))
+    return value_loss, lam_loss, d_pos_loss
+
+
+class QRL:
+    def __init__(self, hp: dict, action_dim: int):
+        if hp["actor_loss"] not in ("ddpgbc", "awr"):
+            raise ValueError(f"qrl actor_loss {hp['actor_loss']!r}: allowed 'ddpgbc', 'awr'")
+        if hp["quasimetric_type"] != "iqe":
+            raise ValueError(f"qrl quasimetric_type {hp['quasimetric_type']!r}: allowed 'iqe'")
+        self.hp = hp
+        dims = tuple(hp["value_hidden_dims"])
+        self.value_net = nets.GCIQEValue(dims, hp["latent_dim"], hp["iqe_dim_per_component"], hp["layer_norm"])
+        self.dynamics_net = nets.MLP((*dims, hp["latent_dim"]), activate_final=False, layer_norm=hp["layer_norm"])
+        self.lam_net = nets.Scalar(0.0)  # log lambda
+        self.actor_net = nets.GCGaussianActor(tuple(hp["actor_hidden_dims"]), action_dim, const_std=hp["const_std"])
+        self.optimizer = optax.adam(hp["lr"])
+
+    def init(self, key, observations, goals) -> State:
+        k_v, k_dyn, k_a, k_state = jax.random.split(key, 4)
+        action_dim = self.actor_net.action_dim
+        z = jnp.zeros((observations.shape[0], self.hp["latent_dim"] + action_dim))
+        params = {
+            "value": self.value_net.init(k_v, observations, goals)["params"],
+            "dynamics": self.dynamics_net.init(k_dyn, z)["params"],
+            "log_lambda": self.lam_net.init(key)["params"],
+            "actor": self.actor_net.init(k_a, observations, goals)["params"],
+        }
+        return init_state(k_state, params, (), self.optimizer)
+
+    def _v(self, params, method, *args):
+        return self.value_net.apply({"params": params}, *args, method=method)
+
+    def encode(self, value_params, x):
+        return self._v(value_params, nets.GCIQEValue.encode, x)
+
+    def distance(self, value_params, z_s, z_g):
+        return self._v(value_params, nets.GCIQEValue.distance, z_s, z_g)
+
+    def predict_next(self, dynamics_params, z, actions):
+        return z + self.dynamics_net.apply({"params": dynamics_params}, jnp.concatenate([z, actions], -1))
+
+    def value_loss(self, value_params, log_lambda_params, z_obs, z_next, batch):
+        d_neg = self.distance(value_params, z_obs, self.encode(value_params, batch["value_goals"]))
+        d_pos = self.distance(value_params, z_obs, z_next)
+        lam = jnp.exp(self.lam_net.apply({"params": log_lambda_params}))
+        value_loss, lam_loss, d_pos_loss = qrl_value_losses(d_neg, d_pos, lam, self.hp["eps"])
+        return value_loss + lam_loss, {"value_loss": value_loss, "d_neg": d_neg.mean(), "d_pos": d_pos.mean(),
+                                       "d_pos_loss": d_pos_loss, "lambda": lam}
+
+    def dynamics_loss(self, value_params, dynamics_params, z_obs, z_next, actions):
+        pred = self.predict_next(dynamics_params, z_obs, actions)
+        d = self.distance(value_params, z_next, pred) + self.distance(value_params, pred, z_next)
+        loss = d.mean() / 2
+        return loss, {"dynamics_loss": loss}
+
+    def actor_loss(self, actor_params, value_params, dynamics_params, batch, rng):
+        obs, goals = batch["observations"], batch["actor_goals"]
+        mean, log_std = self.actor_net.apply({"params": actor_params}, obs, goals)
+        log_prob = nets.gaussian_log_prob(mean, log_std, batch["actions"])
+        z_obs, z_goal = self.encode(value_params, obs), self.encode(value_params, goals)
+        if self.hp["actor_loss"] == "awr":
+            adv = self.distance(value_params, z_obs, z_goal) - self.distance(
+                value_params, self.encode(value_params, batch["next_observations"]), z_goal)
+            loss = -(awr_weight(adv, self.hp["alpha"]) * log_prob).mean()
+            return loss, {"actor_loss": loss, "adv": adv.mean()}
+        actions = policy_actions(rng, mean, log_std, self.hp["const_std"])
+        q = -self.distance(value_params, self.predict_next(dynamics_params, z_obs, actions), z_goal)
+        loss, q_loss, bc_loss = nets.ddpgbc_actor_loss(q, log_prob, self.hp["alpha"])
+        return loss, {"actor_loss": loss, "q_loss": q_loss, "bc_loss": bc_loss}
+
+    def total_loss(self, params, target_params, batch, rng):
+        sg = jax.lax.stop_gradient
+        # One encoding of s and s' serves the value and dynamics losses (both train phi).
+        z_obs = self.encode(params["value"], batch["observations"])
+        z_next = self.encode(params["value"], batch["next_observations"])
+        value_loss, vi = self.value_loss(params["value"], params["log_lambda"], z_obs, z_next, batch)
+        dyn_loss, di = self.dynamics_loss(params["value"], params["dynamics"], z_obs, z_next, batch["actions"])
+        actor_loss, ai = self.actor_loss(params["actor"], sg(params["value"]), sg(params["dynamics"]), batch, rng)
+        return value_loss + dyn_loss + actor_loss, {**vi, **di, **ai}
+
+    def update(self, state: State, batch) -> tuple[State, dict]:
+        return apply_gradients(state, self.total_loss, batch, self.optimizer, tau=0.0)
+
+    def act(self, params, observations, goals, key, temperature=0.0):
+        mean, log_std = self.actor_net.apply({"params": params["actor"]}, observations, goals)
+        return clip_actions(nets.gaussian_sample(key, mean, log_std, temperature))

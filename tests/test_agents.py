@@ -1,0 +1,163 @@
+"""The six baselines: loss pieces on hand-computed batches, short learning tests, actions."""
+import functools
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+from cgcivl import config as C
+from cgcivl import nets, sampling
+from cgcivl.agents import AGENTS, make_agent
+from cgcivl.agents.crl import binary_nce_loss
+from cgcivl.agents.gciql import iql_critic_loss
+from cgcivl.agents.qrl import qrl_value_losses
+from cgcivl.train import train_chunk
+from conftest import chain_dataset
+
+LENGTH = 11
+
+
+def small_hp(method, **kw):
+    hp = dict(C.agent_defaults()[method])
+    hp.update(value_hidden_dims=[64, 64], actor_hidden_dims=[64, 64], batch_size=256, lr=1e-3)
+    if "latent_dim" in hp:
+        hp["latent_dim"] = 32
+    if method == "hiql":
+        hp["subgoal_steps"] = 3
+    hp.update(kw)
+    return hp
+
+
+def train(method, steps, data, **kw):
+    hp = small_hp(method, **kw)
+    agent = make_agent(method, hp, action_dim=1)
+    state = agent.init(jax.random.PRNGKey(0), data.observations[:1], data.observations[:1])
+    chunk = jax.jit(functools.partial(train_chunk, agent, sampling.BatchSpec.from_hp(hp), steps))
+    state, _, metrics = chunk(state, jax.random.PRNGKey(1), data)
+    assert float(metrics["params_finite"]) == 1.0
+    return agent, state, metrics
+
+
+@pytest.fixture(scope="module")
+def chain():
+    return sampling.from_ogbench(chain_dataset(num_trajectories=20, length=LENGTH))
+
+
+def pairs():
+    i, j = np.triu_indices(LENGTH - 1, 1)
+    return i, j, jnp.asarray(i[:, None] / LENGTH, jnp.float32), jnp.asarray(j[:, None] / LENGTH, jnp.float32)
+
+
+# --- loss pieces on hand-computed batches -------------------------------------------------------------
+
+def test_ddpgbc_actor_loss():
+    loss, q_loss, bc_loss = nets.ddpgbc_actor_loss(jnp.array([-1.0, -3.0]), jnp.array([-1.0, -2.0]), 0.5)
+    assert float(q_loss) == pytest.approx(1.0)      # -mean(q) / mean|q| = 2 / 2
+    assert float(bc_loss) == pytest.approx(0.75)    # -0.5 * mean(-1, -2)
+    assert float(loss) == pytest.approx(1.75)
+
+
+def test_binary_nce_loss():
+    eye = jnp.eye(2)[None]
+    loss, logits, diag = binary_nce_loss(eye, eye)
+    s = 1 / np.sqrt(2)
+    expected = (2 * np.log1p(np.exp(-s)) + 2 * np.log(2.0)) / 4  # positives at logit 1/sqrt(2), negatives at 0
+    assert float(loss) == pytest.approx(expected, rel=1e-6)
+    np.testing.assert_allclose(diag, [[s, s]], rtol=1e-6)
+
+
+def test_qrl_value_losses():
+    value, dual, penalty = qrl_value_losses(jnp.array([100.0, 600.0]), jnp.array([0.5, 2.0]), 2.0, 0.05)
+    d_neg_loss = (100 * np.log1p(np.exp(4.0)) + 100 * np.log1p(np.exp(-1.0))) / 2
+    assert float(penalty) == pytest.approx(0.5)      # mean(relu(-0.5)^2, relu(1)^2)
+    assert float(value) == pytest.approx(d_neg_loss + 2.0 * 0.5, rel=1e-6)
+    assert float(dual) == pytest.approx(2.0 * (0.05 - 0.5))
+    g = jax.grad(lambda lam: qrl_value_losses(jnp.array([1.0]), jnp.array([2.0]), lam, 0.05)[1])(1.0)
+    assert float(g) < 0  # violated constraint: gradient descent raises lambda
+
+
+def test_iql_critic_loss():
+    q = jnp.array([[-1.0, -2.0], [-1.5, -2.0]])
+    loss = iql_critic_loss(q, jnp.array([-1.0, 0.0]), jnp.array([1.0, 0.0]), jnp.array([-1.0, -5.0]), 0.9)
+    # targets (-1.9, 0): member 0 errors (0.9, -2), member 1 errors (0.4, -2)
+    assert float(loss) == pytest.approx((0.81 + 4) / 2 + (0.16 + 4) / 2)
+
+
+def test_hierarchical_goals(chain):
+    spec = sampling.GoalSpec(0.0, 0.5, 0.5, False, 0.99)
+    idxs = jax.random.randint(jax.random.PRNGKey(0), (4096,), 0, chain.size)
+    h = {k: np.asarray(v) for k, v in sampling.hierarchical_goal_idxs(jax.random.PRNGKey(1), chain, idxs, spec, 3).items()}
+    idxs, end = np.asarray(idxs), np.asarray(chain.traj_end)[np.asarray(idxs)]
+    np.testing.assert_array_equal(h["low_actor_goal_idxs"], np.minimum(idxs + 3, end))
+    goal, target = h["high_actor_goal_idxs"], h["high_actor_target_idxs"]
+    in_traj = (goal >= idxs) & (goal <= end)
+    low = np.minimum(idxs + 3, end)
+    np.testing.assert_array_equal(target[~in_traj], low[~in_traj])  # random goal: `subgoal_steps` ahead
+    towards_goal = target == np.minimum(idxs + 3, goal)
+    assert (towards_goal | (target == low)).all()
+    assert towards_goal[in_traj].mean() > 0.95  # trajectory goals (and random ones that hit the trajectory)
+    assert 0.45 < 1 - in_traj.mean() < 0.55  # random goals, minus the few that land in the same trajectory
+
+
+# --- learning on a tiny chain -------------------------------------------------------------------------
+
+def test_gcbc_clones_actions(chain):
+    agent, state, _ = train("gcbc", 1500, chain)
+    _, _, obs, goals = pairs()
+    np.testing.assert_allclose(agent.act(state.params, obs, goals, jax.random.PRNGKey(0)), 1.0, atol=0.05)
+
+
+@pytest.mark.parametrize("method", ["gciql", "hiql"])
+def test_values_approach_minus_discounted_distance(chain, method):
+    discount = 0.95
+    agent, state, _ = train(method, 3000, chain, discount=discount, value_p_curgoal=0.2, value_p_trajgoal=0.8,
+                            value_p_randomgoal=0.0, value_geom_sample=False, tau=0.05)
+    i, j, obs, goals = pairs()
+    v = agent.v(state.params["value"], obs, goals) if method == "gciql" else agent.value(state.params["value"], obs, goals).mean(0)
+    truth = -(1 - discount ** (j - i)) / (1 - discount)
+    assert np.abs(np.asarray(v) - truth).max() < 0.6
+    if method == "hiql":
+        np.testing.assert_allclose(agent.act(state.params, obs, goals, jax.random.PRNGKey(0)), 1.0, atol=0.05)
+
+
+def test_qrl_learns_step_distances(chain):
+    agent, state, metrics = train("qrl", 3000, chain)
+    i, j, obs, goals = pairs()
+    d = np.asarray(agent.value_net.apply({"params": state.params["value"]}, obs, goals))
+    back = np.asarray(agent.value_net.apply({"params": state.params["value"]}, goals, obs))
+    np.testing.assert_allclose(d, j - i, rtol=0.35)   # forward distances ~ steps (soft one-step constraint)
+    assert back.min() > 5 * d.max()                    # going back along the chain is impossible
+    assert float(metrics["lambda"]) > 1.0              # the dual rose while the constraint was active
+
+
+def test_crl_ranks_reachable_goals_above_unreachable():
+    data = sampling.from_ogbench(chain_dataset(num_trajectories=20, length=LENGTH))
+    agent, state, metrics = train("crl", 2000, data, discount=0.7)
+    i, j, obs, goals = pairs()
+    act = jnp.ones((len(i), 1))
+    forward = np.asarray(agent.critic(state.params["critic"], obs, goals, act)[0]).mean(0)
+    backward = np.asarray(agent.critic(state.params["critic"], goals, obs, act)[0]).mean(0)
+    assert (forward > backward).mean() > 0.95
+    assert float(metrics["critic_pos_logit"]) > float(metrics["critic_neg_logit"]) + 1.0
+
+
+# --- every agent ----------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("method", sorted(AGENTS))
+def test_actions_shape_bounds_and_determinism(method):
+    hp = small_hp(method)
+    agent = make_agent(method, hp, action_dim=3)
+    obs = jax.random.normal(jax.random.PRNGKey(0), (7, 5)) * 100
+    state = agent.init(jax.random.PRNGKey(0), obs[:1], obs[:1])
+    for temperature in (0.0, 1.0, 50.0):
+        a = agent.act(state.params, obs, obs[::-1], jax.random.PRNGKey(1), temperature)
+        assert a.shape == (7, 3) and float(jnp.abs(a).max()) <= 1.0
+    a0 = agent.act(state.params, obs, obs, jax.random.PRNGKey(1), 0.0)
+    np.testing.assert_array_equal(a0, agent.act(state.params, obs, obs, jax.random.PRNGKey(2), 0.0))
+
+
+@pytest.mark.parametrize("method,actor_loss", [("gciql", "awr"), ("qrl", "awr"), ("crl", "awr")])
+def test_awr_option_trains(chain, method, actor_loss):
+    _, _, metrics = train(method, 50, chain, actor_loss=actor_loss)
+    assert np.isfinite(float(metrics["actor_loss"]))
