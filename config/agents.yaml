@@ -2,6 +2,11 @@
 # held as data. Visual-only keys (encoder, frame_stack, p_aug) and bookkeeping keys are left out:
 # every Table 1 dataset is state-based. `train_steps` is OGBench's 1M gradient steps.
 # Per-dataset overrides live in per_dataset.yaml; scale overrides in each config file.
+#
+# Where the paper and OGBench disagree, the baselines follow OGBench, because the baseline columns of the
+# paper's Table 1 are OGBench's published results: the paper's Table 2 gives a (256, 256) policy MLP, but
+# that is CGCIVL's; OGBench's baselines use (512, 512, 512) actors, kept here. Likewise the baselines keep
+# OGBench's goal-sampling probabilities rather than the paper's alpha (which only CGCIVL uses).
 
 gcbc:
   actor_geom_sample: false

@@ -1,0 +1,128 @@
+"""Benchmarks (a command, not tests): IQE head speed and each agent's training throughput.
+
+    python -m cgcivl.bench                  # a table
+    python -m cgcivl.bench --json           # one JSON record per measurement
+    python -m cgcivl.bench --only iqe       # one group: iqe, matmul, agents
+
+Every number is measured in this run on this machine. Agent throughput is gradient steps per second of
+the compiled training chunk (sampling on device included), after compilation, on a synthetic dataset with
+pointmaze's shapes (obs dim 2, action dim 2, 1000 trajectories of 1000 steps).
+"""
+from __future__ import annotations
+
+import argparse
+import functools
+import json
+import sys
+import time
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from cgcivl import config as C
+from cgcivl import io, nets, sampling
+
+SIZES = {
+    # name: overrides on OGBench's defaults (paper = OGBench's published sizes, batch 1024)
+    "smoke": {"batch_size": 256, "value_hidden_dims": [64, 64], "actor_hidden_dims": [64, 64], "latent_dim": 64},
+    "paper": {},
+}
+
+
+def timeit(fn, *args, min_time: float = 1.0, min_reps: int = 3) -> float:
+    """Seconds per call of a compiled `fn` (first call excluded)."""
+    jax.block_until_ready(fn(*args))
+    reps, start = 0, time.perf_counter()
+    while reps < min_reps or time.perf_counter() - start < min_time:
+        jax.block_until_ready(fn(*args))
+        reps += 1
+    return (time.perf_counter() - start) / reps
+
+
+def bench_matmul(n: int = 2048) -> list[dict]:
+    a = jax.random.normal(jax.random.PRNGKey(0), (n, n))
+    b = jax.random.normal(jax.random.PRNGKey(1), (n, n))
+    sec = timeit(jax.jit(jnp.matmul), a, b)
+    return [{"name": "matmul_peak", "method": "-", "size": f"{n}x{n} f32", "value": 2 * n**3 / sec / 1e9,
+             "unit": "GFLOP/s"}]
+
+
+def bench_iqe(batch: int = 1024, latent: int = 512, per_component: int = 8) -> list[dict]:
+    x = jax.random.normal(jax.random.PRNGKey(0), (batch, latent))
+    y = jax.random.normal(jax.random.PRNGKey(1), (batch, latent))
+    size = f"batch {batch}, latent {latent}, {per_component} per component"
+    records, times = [], {}
+    for name, fn in [("sorted", nets.iqe_components_sorted), ("sort_free", nets.iqe_components)]:
+        loss = lambda a, b, fn=fn: fn(a, b, per_component).sum()  # noqa: E731
+        times[name] = timeit(jax.jit(jax.value_and_grad(loss, argnums=(0, 1))), x, y)
+        records.append({"name": f"iqe_fwd_bwd_{name}", "method": "-", "size": size, "value": times[name] * 1e3,
+                        "unit": "ms"})
+    records.append({"name": "iqe_speedup", "method": "-", "size": size,
+                    "value": times["sorted"] / times["sort_free"], "unit": "x"})
+    return records
+
+
+def synthetic_data(num_traj: int = 1000, length: int = 1000, ob_dim: int = 2, act_dim: int = 2):
+    rng = np.random.default_rng(0)
+    obs = rng.normal(size=(num_traj * length, ob_dim)).astype(np.float32)
+    terminals = np.zeros(num_traj * length, np.float32)
+    terminals[length - 1::length] = 1.0
+    return sampling.from_ogbench({"observations": obs, "next_observations": obs,
+                                  "actions": rng.uniform(-1, 1, (len(obs), act_dim)).astype(np.float32),
+                                  "terminals": terminals})
+
+
+def agent_hp(method: str, size: str) -> dict:
+    hp = dict(C.agent_defaults()[method])
+    hp.update({k: v for k, v in SIZES[size].items() if k in hp})
+    return hp
+
+
+def bench_agent(method: str, size: str, data, steps: int) -> dict:
+    from cgcivl.agents import make_agent
+    from cgcivl.train import train_chunk
+
+    hp = agent_hp(method, size)
+    agent = make_agent(method, hp, data.actions.shape[1])
+    state = agent.init(jax.random.PRNGKey(0), data.observations[:1], data.observations[:1])
+    chunk = jax.jit(functools.partial(train_chunk, agent, sampling.BatchSpec.from_hp(hp), steps))
+    key = jax.random.PRNGKey(1)
+    sec = timeit(lambda s: chunk(s, key, data)[2], state, min_time=2.0, min_reps=2)
+    dims = f"batch {hp['batch_size']}, value {hp.get('value_hidden_dims', '-')}, actor {hp['actor_hidden_dims']}"
+    return {"name": "train_steps_per_s", "method": method, "size": f"{size} ({dims})", "value": steps / sec,
+            "unit": "steps/s"}
+
+
+def bench_agents(sizes) -> list[dict]:
+    from cgcivl.agents import AGENTS
+
+    data = synthetic_data()
+    steps = {"smoke": 200, "paper": 10}
+    return [bench_agent(m, size, data, steps[size]) for size in sizes for m in AGENTS]
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
+    parser.add_argument("--json", action="store_true", help="one JSON record per measurement")
+    parser.add_argument("--only", choices=["matmul", "iqe", "agents"], action="append")
+    parser.add_argument("--sizes", nargs="+", default=list(SIZES), choices=list(SIZES))
+    args = parser.parse_args(argv)
+    groups = args.only or ["matmul", "iqe", "agents"]
+    machine = {"backend": jax.default_backend(), "devices": [str(d) for d in jax.devices()],
+               **io.provenance()["machine"], "versions": io.package_versions()}
+    if not args.json:
+        print(f"# {machine['backend']} {machine['devices']} {machine['platform']}, {machine['cpus']} CPUs")
+    runners = {"matmul": bench_matmul, "iqe": bench_iqe, "agents": lambda: bench_agents(args.sizes)}
+    for group in groups:
+        for rec in runners[group]():
+            if args.json:
+                print(json.dumps({**rec, "backend": machine["backend"]}), flush=True)
+            else:
+                print(f"{rec['name']:<24} {rec['method']:<6} {rec['value']:>10.2f} {rec['unit']:<8} {rec['size']}",
+                      flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
