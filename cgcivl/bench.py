@@ -2,7 +2,7 @@
 
     python -m cgcivl.bench                  # a table
     python -m cgcivl.bench --json           # one JSON record per measurement
-    python -m cgcivl.bench --only iqe       # one group: iqe, matmul, agents
+    python -m cgcivl.bench --only iqe       # one group: matmul, iqe, agents, cgcivl (where its step goes)
 
 Every number is measured in this run on this machine. Agent throughput is gradient steps per second of
 the compiled training chunk (sampling on device included), after compilation, on a synthetic dataset with
@@ -80,18 +80,44 @@ def agent_hp(method: str, size: str) -> dict:
 
 
 def bench_agent(method: str, size: str, data, steps: int) -> dict:
-    from cgcivl.agents import make_agent
+    from cgcivl.agents import batch_spec, make_agent
     from cgcivl.train import train_chunk
 
     hp = agent_hp(method, size)
     agent = make_agent(method, hp, data.actions.shape[1])
     state = agent.init(jax.random.PRNGKey(0), data.observations[:1], data.observations[:1])
-    chunk = jax.jit(functools.partial(train_chunk, agent, sampling.BatchSpec.from_hp(hp), steps))
+    chunk = jax.jit(functools.partial(train_chunk, agent, batch_spec(agent), steps))
     key = jax.random.PRNGKey(1)
     sec = timeit(lambda s: chunk(s, key, data)[2], state, min_time=2.0, min_reps=2)
     dims = f"batch {hp['batch_size']}, value {hp.get('value_hidden_dims', '-')}, actor {hp['actor_hidden_dims']}"
     return {"name": "train_steps_per_s", "method": method, "size": f"{size} ({dims})", "value": steps / sec,
             "unit": "steps/s"}
+
+
+def bench_cgcivl_breakdown(size: str = "paper") -> list[dict]:
+    """Where a CGCIVL update spends its time: each loss's forward+backward alone, against the whole step."""
+    from cgcivl.agents import batch_spec, make_agent
+
+    data = synthetic_data()
+    hp = agent_hp("cgcivl", size)
+    C.apply_goal_alphas(hp)
+    agent = make_agent("cgcivl", hp, data.actions.shape[1])
+    state = agent.init(jax.random.PRNGKey(0), data.observations[:1], data.observations[:1])
+    batch = jax.jit(sampling.sample_batch, static_argnums=2)(jax.random.PRNGKey(1), data, batch_spec(agent))
+    p, t = state.params, state.target_params
+    frozen = jax.lax.stop_gradient(p)
+    parts = {
+        "sample_batch": jax.jit(lambda k: sampling.sample_batch(k, data, batch_spec(agent))),
+        "theta_v (Eq. 11+13)": jax.jit(jax.grad(lambda v: agent.value_loss(v, t["value"], p["dist"], batch)[0])),
+        "theta_d (Eq. 12)": jax.jit(jax.grad(lambda d: agent.dist_loss(d, frozen["value"], batch)[0])),
+        "policy (Eq. 14+15)": jax.jit(jax.grad(lambda q: agent.actor_loss({**frozen, **q}, frozen, batch)[0])),
+        "whole update": jax.jit(agent.update),
+    }
+    args = {"sample_batch": (jax.random.PRNGKey(2),), "theta_v (Eq. 11+13)": (p["value"],),
+            "theta_d (Eq. 12)": (p["dist"],), "whole update": (state, batch),
+            "policy (Eq. 14+15)": ({k: p[k] for k in ("high_actor", "low_actor")},)}
+    return [{"name": "cgcivl_part_ms", "method": name, "size": f"{size} (batch {hp['batch_size']})",
+             "value": timeit(fn, *args[name]) * 1e3, "unit": "ms"} for name, fn in parts.items()]
 
 
 def bench_agents(sizes) -> list[dict]:
@@ -105,15 +131,16 @@ def bench_agents(sizes) -> list[dict]:
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument("--json", action="store_true", help="one JSON record per measurement")
-    parser.add_argument("--only", choices=["matmul", "iqe", "agents"], action="append")
+    parser.add_argument("--only", choices=["matmul", "iqe", "agents", "cgcivl"], action="append")
     parser.add_argument("--sizes", nargs="+", default=list(SIZES), choices=list(SIZES))
     args = parser.parse_args(argv)
-    groups = args.only or ["matmul", "iqe", "agents"]
+    groups = args.only or ["matmul", "iqe", "agents", "cgcivl"]
     machine = {"backend": jax.default_backend(), "devices": [str(d) for d in jax.devices()],
                **io.provenance()["machine"], "versions": io.package_versions()}
     if not args.json:
         print(f"# {machine['backend']} {machine['devices']} {machine['platform']}, {machine['cpus']} CPUs")
-    runners = {"matmul": bench_matmul, "iqe": bench_iqe, "agents": lambda: bench_agents(args.sizes)}
+    runners = {"matmul": bench_matmul, "iqe": bench_iqe, "agents": lambda: bench_agents(args.sizes),
+               "cgcivl": lambda: [r for size in args.sizes for r in bench_cgcivl_breakdown(size)]}
     for group in groups:
         for rec in runners[group]():
             if args.json:

@@ -12,6 +12,7 @@ from __future__ import annotations
 import copy
 import hashlib
 import json
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -24,6 +25,18 @@ SCHEMA_PATH = REPO_ROOT / "workflow" / "schemas" / "config.schema.yaml"
 
 # Run-level keys merged into every cell so that a cell's dict says everything its job depends on.
 RUN_KEYS = ("log_interval", "eval_interval")
+
+
+# Variants: `default`, or tokens joined by '_' (e.g. `nohf`, `alpha0.5`, `noqd_eta0.1`), each mapping to
+# hyperparameter overrides and the methods it applies to.
+FLAG_VARIANTS = {
+    "nohf": ({"cgcivl"}, {"hierarchical": False}),
+    "noqd": ({"cgcivl"}, {"quasimetric_distillation": False}),
+}
+VALUE_VARIANTS = {  # token prefix -> (methods, hyperparameter, allowed range)
+    "alpha": ({"gcivl", "hiql", "cgcivl"}, "goal_alpha", (0.0, 1.0)),
+    "eta": ({"cgcivl"}, "eta", (0.0, float("inf"))),
+}
 
 
 class ConfigError(ValueError):
@@ -121,6 +134,10 @@ def check_semantics(cfg: dict) -> None:
                 raise ConfigError(
                     f"overrides.{method}.{key}: not a hyperparameter of {method}; allowed: {allowed}"
                 )
+    for variant in cfg["variants"]:
+        applies = parse_variant(variant)[0]
+        if not applies & set(cfg["methods"]):
+            raise ConfigError(f"variant {variant!r} applies to {sorted(applies)}, none of methods {cfg['methods']}")
     for cell in cells(cfg):
         hp = resolve(cfg, cell)
         _check_goal_probabilities(cell, hp)
@@ -137,7 +154,7 @@ def check_semantics(cfg: dict) -> None:
 
 
 def _check_goal_probabilities(cell: Cell, hp: dict) -> None:
-    for prefix in ("value", "actor"):
+    for prefix in ("value", "actor", "distill"):
         keys = [f"{prefix}_p_curgoal", f"{prefix}_p_trajgoal", f"{prefix}_p_randomgoal"]
         if not all(k in hp for k in keys):
             continue
@@ -160,13 +177,39 @@ def load(cfg: dict | str | Path) -> dict:
     return cfg
 
 
+def parse_variant(variant: str) -> tuple[set[str], dict]:
+    """(methods the variant applies to, its hyperparameter overrides); ConfigError if malformed."""
+    if variant == "default":
+        return set(agent_defaults()), {}
+    methods, overrides = set(agent_defaults()), {}
+    for token in variant.split("_"):
+        if token in FLAG_VARIANTS:
+            applies, flags = FLAG_VARIANTS[token]
+            methods &= applies
+            overrides.update(flags)
+            continue
+        match = re.fullmatch(r"([a-z]+)(\d+(?:\.\d+)?)", token)
+        if not match or match.group(1) not in VALUE_VARIANTS:
+            allowed = sorted(FLAG_VARIANTS) + [f"{p}<number>" for p in VALUE_VARIANTS]
+            raise ConfigError(f"variant {variant!r}: unknown part {token!r}; allowed 'default' or parts {allowed} joined by '_'")
+        applies, key, (low, high) = VALUE_VARIANTS[match.group(1)]
+        value = float(match.group(2))
+        if not low <= value <= high:
+            raise ConfigError(f"variant {variant!r}: {match.group(1)}={value:g} outside [{low:g}, {high:g}]")
+        methods &= applies
+        overrides[key] = value
+    return methods, overrides
+
+
 def cells(cfg: dict) -> list[Cell]:
-    """Every training cell of a config, in a stable order."""
+    """Every training cell of a config, in a stable order: a variant runs for the methods it applies to."""
+    applies = {v: parse_variant(v)[0] for v in cfg["variants"]}
     return [
         Cell(method, dataset, variant, seed)
         for method in cfg["methods"]
         for dataset in cfg["datasets"]
         for variant in cfg["variants"]
+        if method in applies[variant]
         for seed in cfg["seeds"]
     ]
 
@@ -179,10 +222,25 @@ def resolve(cfg: dict, cell: Cell) -> dict:
     overrides = cfg.get("overrides", {})
     hp.update({k: v for k, v in overrides.get("all", {}).items() if k in hp})
     hp.update(overrides.get(cell.method, {}))
+    hp.update(parse_variant(cell.variant)[1])
+    apply_goal_alphas(hp)
     hp.update({k: cfg["run"][k] for k in RUN_KEYS})
     hp["final_evals"] = cfg["eval"]["final_evals"]
     hp["eval_tasks"] = list(cfg["eval"]["tasks"])
     return dict(sorted(hp.items()))
+
+
+def apply_goal_alphas(hp: dict) -> None:
+    """Eq. 4's mixture weight alpha as goal probabilities: with c the current-state share,
+    p_traj = (1 - c) * alpha and p_random = (1 - c) * (1 - alpha). `goal_alpha` sets the TD goals,
+    `distill_alpha` CGCIVL's distillation goals (which share c and the offset distribution's kind)."""
+    c = hp.get("value_p_curgoal", 0.0)
+    for alpha_key, prefix in (("goal_alpha", "value"), ("distill_alpha", "distill")):
+        if alpha_key in hp:
+            alpha = hp[alpha_key]
+            hp[f"{prefix}_p_curgoal"] = c
+            hp[f"{prefix}_p_trajgoal"] = round((1.0 - c) * alpha, 12)
+            hp[f"{prefix}_p_randomgoal"] = round((1.0 - c) * (1.0 - alpha), 12)
 
 
 def dataset_protocol(cfg: dict, dataset: str) -> dict:

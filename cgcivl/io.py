@@ -48,6 +48,11 @@ def save_npz(path, arrays: dict[str, np.ndarray]) -> None:
             np.savez_compressed(f, **arrays)
 
 
+def save_bytes(path, blob: bytes) -> None:
+    with atomic_path(path) as tmp:
+        tmp.write_bytes(blob)
+
+
 def save_json(path, obj) -> None:
     with atomic_path(path) as tmp:
         tmp.write_text(json.dumps(obj, indent=2, sort_keys=True, default=_json_default) + "\n")

@@ -101,11 +101,13 @@ class BatchSpec:
     actor: GoalSpec
     gc_negative: bool
     subgoal_steps: int | None = None  # set for hierarchical agents (HIQL, CGCIVL)
+    # Further goal sets an agent asks for by name: batch["<name>_goals"] (CGCIVL: distillation, random).
+    extra_goals: tuple[tuple[str, GoalSpec], ...] = ()
 
     @classmethod
-    def from_hp(cls, hp: dict) -> "BatchSpec":
+    def from_hp(cls, hp: dict, extra_goals: tuple[tuple[str, GoalSpec], ...] = ()) -> "BatchSpec":
         return cls(hp["batch_size"], GoalSpec.from_hp(hp, "value"), GoalSpec.from_hp(hp, "actor"),
-                   hp["gc_negative"], hp.get("subgoal_steps"))
+                   hp["gc_negative"], hp.get("subgoal_steps"), extra_goals)
 
 
 def hierarchical_goal_idxs(key, data: GCData, idxs, spec: GoalSpec, subgoal_steps: int) -> dict:
@@ -143,6 +145,10 @@ def sample_batch(key, data: GCData, spec: BatchSpec) -> dict:
         "value_goal_idxs": value_goal_idxs,
         "actor_goal_idxs": actor_goal_idxs,
     }
+    for i, (name, goal_spec) in enumerate(spec.extra_goals):
+        rows = sample_goal_idxs(jax.random.fold_in(k_hier, i + 1), data, idxs, goal_spec)
+        batch[f"{name}_goals"] = data.observations[rows]
+        batch[f"{name}_goal_idxs"] = rows
     if spec.subgoal_steps is not None:
         hier = hierarchical_goal_idxs(k_hier, data, idxs, spec.actor, spec.subgoal_steps)
         batch.update(hier)

@@ -10,6 +10,7 @@ import functools
 import time
 from pathlib import Path
 
+import flax.serialization
 import jax
 import jax.numpy as jnp
 import numpy as np
@@ -18,7 +19,7 @@ from tqdm import tqdm
 
 from cgcivl import io, sampling
 from cgcivl.results import final_success
-from cgcivl.agents import make_agent
+from cgcivl.agents import batch_spec, make_agent
 from cgcivl.config import Cell
 from cgcivl.evaluate import Evaluator
 
@@ -54,20 +55,28 @@ def check_finite(metrics: dict, step: int) -> None:
             raise DivergenceError(f"training diverged at step {step}: {what} is not finite")
 
 
+def load_params(agent, data, run_dir):
+    """The final parameters a run saved (params.msgpack), restored into `agent`'s structure."""
+    example = data.observations[:1]
+    template = agent.init(jax.random.PRNGKey(0), example, example).params
+    return flax.serialization.from_bytes(template, (Path(run_dir) / "params.msgpack").read_bytes())
+
+
 def train_cell(cell: Cell, hp: dict, dataset_path, out_dir, config_hash: str = "", show_progress: bool = True):
-    """Train and evaluate one cell; write train.parquet, eval.parquet and run.json into `out_dir`."""
+    """Train and evaluate one cell; write params.msgpack (final parameters), train.parquet, eval.parquet and
+    run.json into `out_dir` (run.json last: its presence marks a finished run)."""
     out_dir = Path(out_dir)
     start = time.perf_counter()
     data = sampling.load(dataset_path)
     action_dim = data.actions.shape[1]
     agent = make_agent(cell.method, hp, action_dim)
-    batch_spec = sampling.BatchSpec.from_hp(hp)
+    spec = batch_spec(agent)
 
     key = jax.random.PRNGKey(cell.seed)
     k_init, k_train = jax.random.split(key)
     example = data.observations[:1]
-    state = agent.init(k_init, example, example)
-    chunk = jax.jit(functools.partial(train_chunk, agent, batch_spec, hp["log_interval"]), donate_argnums=(0,))
+    state = jax.jit(agent.init)(k_init, example, example)
+    chunk = jax.jit(functools.partial(train_chunk, agent, spec, hp["log_interval"]), donate_argnums=(0,))
     t0 = time.perf_counter()
     chunk = chunk.lower(state, k_train, data).compile()  # compile once, outside the timed loop
     compile_time = time.perf_counter() - t0
@@ -101,6 +110,7 @@ def train_cell(cell: Cell, hp: dict, dataset_path, out_dir, config_hash: str = "
     eval_frame = pd.DataFrame([{**ids, **r} for r in eval_rows])
     train_frame = pd.DataFrame(train_rows)
     meta = {"cell": ids, "hyperparameters": hp, "config_hash": config_hash, **io.provenance()}
+    io.save_bytes(out_dir / "params.msgpack", flax.serialization.to_bytes(jax.device_get(state.params)))
     io.save_parquet(out_dir / "train.parquet", train_frame, meta)
     io.save_parquet(out_dir / "eval.parquet", eval_frame, meta)
     run = {**meta, "dataset_path": str(dataset_path),

@@ -138,3 +138,49 @@ hiql:
   value_p_curgoal: 0.2
   value_p_randomgoal: 0.3
   value_p_trajgoal: 0.5
+
+# CGCIVL: the paper's Table 2 and Appendix C.3 where it says; HIQL's OGBench settings where CGCIVL builds
+# on them (Appendix C.2: "based on the reproduction of HIQL in OGBench"); and every choice the paper leaves
+# open as a named key. `goal_alpha` (alpha, Eq. 4) and `distill_alpha` (alpha_d) become goal probabilities:
+# with c = value_p_curgoal, p_traj = (1 - c) * alpha and p_random = (1 - c) * (1 - alpha) (config.py).
+cgcivl:
+  # --- the paper (Table 2, Appendix C.3) ---
+  batch_size: 1024
+  actor_hidden_dims: [256, 256]
+  value_hidden_dims: [512, 512, 512]
+  lr: 0.0003
+  tau: 0.005
+  eta: 0.01                 # penalty coefficient
+  train_steps: 1000000      # 2M / 3M on three datasets (per_dataset.yaml)
+  goal_alpha: 0.9           # alpha of Eq. 4: 0.9 on navigate, 0.5 on stitch datasets (per_dataset.yaml)
+  distill_alpha: 0.8        # alpha_d of the distillation pairs
+  # --- HIQL's, as OGBench runs it (CGCIVL's code base) ---
+  discount: 0.99
+  gc_negative: true
+  layer_norm: true
+  const_std: true
+  rep_dim: 10
+  high_alpha: 3.0
+  low_alpha: 3.0
+  value_p_curgoal: 0.2      # c: current-state goals, as HIQL (Eq. 4 has none; its p_traj includes m = t)
+  value_geom_sample: true   # HIQL's geometric future offsets; Eq. 4's p_traj is uniform (set false for it)
+  distill_geom_sample: true
+  actor_p_curgoal: 0.0
+  actor_p_trajgoal: 1.0
+  actor_p_randomgoal: 0.0
+  actor_geom_sample: false
+  latent_dim: 512           # theta_d's IQE head: QRL's in OGBench (512 = 64 components x 8)
+  iqe_dim_per_component: 8
+  # --- open in the paper: chosen once, here, with the reason ---
+  expectile: 0.7            # HIQL's expectile (the implementation CGCIVL extends), not GCIVL's 0.9
+  subgoal_steps: 25         # HIQL's per-dataset subgoal steps (per_dataset.yaml copies HIQL's overrides)
+  rho: 1.0                  # Eq. 13's alignment weight: as heavy as the TD term, so V_v takes V_d's conservatism
+  penalty_phi: softplus     # phi(V) = s * softplus(o + V / s): increasing, convex, flat as V -> -inf (QRL's shaping)
+  penalty_phi_scale: 100.0  # s: distances up to a few hundred steps keep a useful gradient
+  penalty_phi_offset: 5.0   # o: slope sigmoid(5) ~ 0.99 near V = 0, i.e. eta per pair, as in Eq. 12
+  distill_mask_low: 0.0     # mask band on V_v - V_d: V_d may sit up to one step (reward 1) below V_v
+  distill_mask_high: 1.0    #   without being pulled back, so distillation does not undo the penalty
+  policy_value: theta_v     # advantages for Eq. 14/15 from V_theta_v (Section 4.3.2), or theta_d
+  flat_alpha: 10.0          # `nohf`'s flat AWR temperature: GCIVL's (OGBench's tuned value for the same advantage)
+  hierarchical: true        # false = the `nohf` ablation
+  quasimetric_distillation: true  # false = the `noqd` ablation

@@ -2,7 +2,7 @@
 # PROVISIONAL until issue 10 chooses it by measurement: the six pointmaze datasets at OGBench's full size,
 # 3 seeds, OGBench's per-method and per-dataset hyperparameters with fewer steps and smaller networks.
 name: default
-methods: [gcbc, gcivl, gciql, qrl, crl, hiql]
+methods: [gcbc, gcivl, gciql, qrl, crl, hiql, cgcivl]
 datasets:
   - pointmaze-medium-navigate-v0
   - pointmaze-large-navigate-v0

@@ -2,7 +2,7 @@
 # 8 seeds, evaluation every 100k steps with 50 episodes per task, the mean of the last three
 # evaluations as a run's number. Meant for a GPU cluster (workflow/profiles/slurm).
 name: paper
-methods: [gcbc, gcivl, gciql, qrl, crl, hiql]
+methods: [gcbc, gcivl, gciql, qrl, crl, hiql, cgcivl]
 datasets:
   - pointmaze-medium-navigate-v0
   - pointmaze-large-navigate-v0

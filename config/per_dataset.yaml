@@ -1,5 +1,8 @@
 # OGBench's per-dataset overrides of the defaults in agents.yaml (ogbench_hyperparameters.csv):
 # the flags behind the baseline numbers of the paper's Table 1. `eval_episodes` is episodes per task.
+# CGCIVL per dataset: alpha by dataset type (0.9 navigate, 0.5 stitch: Appendix C.3; 0.5 play, open:
+# play data is stitched from many short task segments, as stitch data is), the paper's longer runs, and
+# HIQL's per-dataset flags (discount, subgoal steps, temperatures, actor goals) where CGCIVL builds on HIQL.
 pointmaze-medium-navigate-v0:
   gcbc: {eval_episodes: 50}
   gcivl: {alpha: 10.0, eval_episodes: 50}
@@ -7,6 +10,7 @@ pointmaze-medium-navigate-v0:
   qrl: {alpha: 0.0003, eval_episodes: 50}
   crl: {alpha: 0.03, eval_episodes: 50}
   hiql: {high_alpha: 3.0, low_alpha: 3.0, eval_episodes: 50}
+  cgcivl: {high_alpha: 3.0, low_alpha: 3.0, goal_alpha: 0.9, eval_episodes: 50}
 pointmaze-large-navigate-v0:
   gcbc: {eval_episodes: 50}
   gcivl: {alpha: 10.0, eval_episodes: 50}
@@ -14,6 +18,7 @@ pointmaze-large-navigate-v0:
   qrl: {alpha: 0.0003, eval_episodes: 50}
   crl: {alpha: 0.03, eval_episodes: 50}
   hiql: {high_alpha: 3.0, low_alpha: 3.0, eval_episodes: 50}
+  cgcivl: {high_alpha: 3.0, low_alpha: 3.0, goal_alpha: 0.9, eval_episodes: 50}
 pointmaze-giant-navigate-v0:
   gcbc: {eval_episodes: 50}
   gcivl: {alpha: 10.0, discount: 0.995, eval_episodes: 50}
@@ -21,6 +26,7 @@ pointmaze-giant-navigate-v0:
   qrl: {alpha: 0.0003, discount: 0.995, eval_episodes: 50}
   crl: {alpha: 0.03, discount: 0.995, eval_episodes: 50}
   hiql: {discount: 0.995, high_alpha: 3.0, low_alpha: 3.0, eval_episodes: 50}
+  cgcivl: {discount: 0.995, high_alpha: 3.0, low_alpha: 3.0, goal_alpha: 0.9, eval_episodes: 50}
 pointmaze-medium-stitch-v0:
   gcbc: {eval_episodes: 50}
   gcivl: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, alpha: 10.0, eval_episodes: 50}
@@ -28,6 +34,7 @@ pointmaze-medium-stitch-v0:
   qrl: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, alpha: 0.0003, eval_episodes: 50}
   crl: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, alpha: 0.03, eval_episodes: 50}
   hiql: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, high_alpha: 3.0, low_alpha: 3.0, eval_episodes: 50}
+  cgcivl: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, high_alpha: 3.0, low_alpha: 3.0, goal_alpha: 0.5, eval_episodes: 50}
 pointmaze-large-stitch-v0:
   gcbc: {eval_episodes: 50}
   gcivl: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, alpha: 10.0, eval_episodes: 50}
@@ -35,6 +42,7 @@ pointmaze-large-stitch-v0:
   qrl: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, alpha: 0.0003, eval_episodes: 50}
   crl: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, alpha: 0.03, eval_episodes: 50}
   hiql: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, high_alpha: 3.0, low_alpha: 3.0, eval_episodes: 50}
+  cgcivl: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, high_alpha: 3.0, low_alpha: 3.0, goal_alpha: 0.5, eval_episodes: 50}
 pointmaze-giant-stitch-v0:
   gcbc: {eval_episodes: 50}
   gcivl: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, alpha: 10.0, discount: 0.995, eval_episodes: 50}
@@ -42,6 +50,7 @@ pointmaze-giant-stitch-v0:
   qrl: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, alpha: 0.0003, discount: 0.995, eval_episodes: 50}
   crl: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, alpha: 0.03, discount: 0.995, eval_episodes: 50}
   hiql: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, discount: 0.995, high_alpha: 3.0, low_alpha: 3.0, eval_episodes: 50}
+  cgcivl: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, discount: 0.995, high_alpha: 3.0, low_alpha: 3.0, goal_alpha: 0.5, eval_episodes: 50}
 antmaze-medium-navigate-v0:
   gcbc: {eval_episodes: 50}
   gcivl: {alpha: 10.0, eval_episodes: 50}
@@ -49,6 +58,7 @@ antmaze-medium-navigate-v0:
   qrl: {alpha: 0.003, eval_episodes: 50}
   crl: {alpha: 0.1, eval_episodes: 50}
   hiql: {high_alpha: 3.0, low_alpha: 3.0, eval_episodes: 50}
+  cgcivl: {high_alpha: 3.0, low_alpha: 3.0, goal_alpha: 0.9, eval_episodes: 50}
 antmaze-large-navigate-v0:
   gcbc: {eval_episodes: 50}
   gcivl: {alpha: 10.0, eval_episodes: 50}
@@ -56,6 +66,7 @@ antmaze-large-navigate-v0:
   qrl: {alpha: 0.003, eval_episodes: 50}
   crl: {alpha: 0.1, eval_episodes: 50}
   hiql: {high_alpha: 3.0, low_alpha: 3.0, eval_episodes: 50}
+  cgcivl: {high_alpha: 3.0, low_alpha: 3.0, goal_alpha: 0.9, eval_episodes: 50}
 antmaze-giant-navigate-v0:
   gcbc: {eval_episodes: 50}
   gcivl: {alpha: 10.0, discount: 0.995, eval_episodes: 50}
@@ -63,6 +74,7 @@ antmaze-giant-navigate-v0:
   qrl: {alpha: 0.003, discount: 0.995, eval_episodes: 50}
   crl: {alpha: 0.1, discount: 0.995, eval_episodes: 50}
   hiql: {discount: 0.995, high_alpha: 3.0, low_alpha: 3.0, eval_episodes: 50}
+  cgcivl: {discount: 0.995, high_alpha: 3.0, low_alpha: 3.0, goal_alpha: 0.9, eval_episodes: 50}
 antmaze-medium-stitch-v0:
   gcbc: {eval_episodes: 50}
   gcivl: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, alpha: 10.0, eval_episodes: 50}
@@ -70,6 +82,7 @@ antmaze-medium-stitch-v0:
   qrl: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, alpha: 0.003, eval_episodes: 50}
   crl: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, alpha: 0.1, eval_episodes: 50}
   hiql: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, high_alpha: 3.0, low_alpha: 3.0, eval_episodes: 50}
+  cgcivl: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, high_alpha: 3.0, low_alpha: 3.0, goal_alpha: 0.5, eval_episodes: 50}
 antmaze-large-stitch-v0:
   gcbc: {eval_episodes: 50}
   gcivl: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, alpha: 10.0, eval_episodes: 50}
@@ -77,6 +90,7 @@ antmaze-large-stitch-v0:
   qrl: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, alpha: 0.003, eval_episodes: 50}
   crl: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, alpha: 0.1, eval_episodes: 50}
   hiql: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, high_alpha: 3.0, low_alpha: 3.0, eval_episodes: 50}
+  cgcivl: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, high_alpha: 3.0, low_alpha: 3.0, goal_alpha: 0.5, eval_episodes: 50}
 antmaze-giant-stitch-v0:
   gcbc: {eval_episodes: 50}
   gcivl: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, alpha: 10.0, discount: 0.995, eval_episodes: 50}
@@ -84,6 +98,8 @@ antmaze-giant-stitch-v0:
   qrl: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, alpha: 0.003, discount: 0.995, eval_episodes: 50}
   crl: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, alpha: 0.1, discount: 0.995, eval_episodes: 50}
   hiql: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, discount: 0.995, high_alpha: 3.0, low_alpha: 3.0, eval_episodes: 50}
+  cgcivl: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, discount: 0.995, high_alpha: 3.0, low_alpha: 3.0, goal_alpha: 0.5, train_steps: 2000000,
+    eval_episodes: 50}
 humanoidmaze-medium-navigate-v0:
   gcbc: {eval_episodes: 50}
   gcivl: {alpha: 10.0, discount: 0.995, eval_episodes: 50}
@@ -91,6 +107,7 @@ humanoidmaze-medium-navigate-v0:
   qrl: {alpha: 0.001, discount: 0.995, eval_episodes: 50}
   crl: {alpha: 0.1, discount: 0.995, eval_episodes: 50}
   hiql: {discount: 0.995, high_alpha: 3.0, low_alpha: 3.0, subgoal_steps: 100, eval_episodes: 50}
+  cgcivl: {discount: 0.995, high_alpha: 3.0, low_alpha: 3.0, subgoal_steps: 100, goal_alpha: 0.9, eval_episodes: 50}
 humanoidmaze-large-navigate-v0:
   gcbc: {eval_episodes: 50}
   gcivl: {alpha: 10.0, discount: 0.995, eval_episodes: 50}
@@ -98,6 +115,7 @@ humanoidmaze-large-navigate-v0:
   qrl: {alpha: 0.001, discount: 0.995, eval_episodes: 50}
   crl: {alpha: 0.1, discount: 0.995, eval_episodes: 50}
   hiql: {discount: 0.995, high_alpha: 3.0, low_alpha: 3.0, subgoal_steps: 100, eval_episodes: 50}
+  cgcivl: {discount: 0.995, high_alpha: 3.0, low_alpha: 3.0, subgoal_steps: 100, goal_alpha: 0.9, eval_episodes: 50}
 humanoidmaze-giant-navigate-v0:
   gcbc: {eval_episodes: 50}
   gcivl: {alpha: 10.0, discount: 0.995, eval_episodes: 50}
@@ -105,13 +123,15 @@ humanoidmaze-giant-navigate-v0:
   qrl: {alpha: 0.001, discount: 0.995, eval_episodes: 50}
   crl: {alpha: 0.1, discount: 0.995, eval_episodes: 50}
   hiql: {discount: 0.995, high_alpha: 3.0, low_alpha: 3.0, subgoal_steps: 100, eval_episodes: 50}
+  cgcivl: {discount: 0.995, high_alpha: 3.0, low_alpha: 3.0, subgoal_steps: 100, goal_alpha: 0.9, train_steps: 3000000, eval_episodes: 50}
 humanoidmaze-medium-stitch-v0:
   gcbc: {eval_episodes: 50}
   gcivl: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, alpha: 10.0, discount: 0.995, eval_episodes: 50}
   gciql: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, alpha: 0.1, discount: 0.995, eval_episodes: 50}
   qrl: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, alpha: 0.001, discount: 0.995, eval_episodes: 50}
   crl: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, alpha: 0.1, discount: 0.995, eval_episodes: 50}
-  hiql: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, discount: 0.995, high_alpha: 3.0, low_alpha: 3.0, subgoal_steps: 100,
+  hiql: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, discount: 0.995, high_alpha: 3.0, low_alpha: 3.0, subgoal_steps: 100, eval_episodes: 50}
+  cgcivl: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, discount: 0.995, high_alpha: 3.0, low_alpha: 3.0, subgoal_steps: 100, goal_alpha: 0.5,
     eval_episodes: 50}
 humanoidmaze-large-stitch-v0:
   gcbc: {eval_episodes: 50}
@@ -119,7 +139,8 @@ humanoidmaze-large-stitch-v0:
   gciql: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, alpha: 0.1, discount: 0.995, eval_episodes: 50}
   qrl: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, alpha: 0.001, discount: 0.995, eval_episodes: 50}
   crl: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, alpha: 0.1, discount: 0.995, eval_episodes: 50}
-  hiql: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, discount: 0.995, high_alpha: 3.0, low_alpha: 3.0, subgoal_steps: 100,
+  hiql: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, discount: 0.995, high_alpha: 3.0, low_alpha: 3.0, subgoal_steps: 100, eval_episodes: 50}
+  cgcivl: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, discount: 0.995, high_alpha: 3.0, low_alpha: 3.0, subgoal_steps: 100, goal_alpha: 0.5,
     eval_episodes: 50}
 humanoidmaze-giant-stitch-v0:
   gcbc: {eval_episodes: 50}
@@ -127,8 +148,9 @@ humanoidmaze-giant-stitch-v0:
   gciql: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, alpha: 0.1, discount: 0.995, eval_episodes: 50}
   qrl: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, alpha: 0.001, discount: 0.995, eval_episodes: 50}
   crl: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, alpha: 0.1, discount: 0.995, eval_episodes: 50}
-  hiql: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, discount: 0.995, high_alpha: 3.0, low_alpha: 3.0, subgoal_steps: 100,
-    eval_episodes: 50}
+  hiql: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, discount: 0.995, high_alpha: 3.0, low_alpha: 3.0, subgoal_steps: 100, eval_episodes: 50}
+  cgcivl: {actor_p_randomgoal: 0.5, actor_p_trajgoal: 0.5, discount: 0.995, high_alpha: 3.0, low_alpha: 3.0, subgoal_steps: 100, goal_alpha: 0.5,
+    train_steps: 3000000, eval_episodes: 50}
 cube-single-play-v0:
   gcbc: {eval_episodes: 50}
   gcivl: {alpha: 10.0, eval_episodes: 50}
@@ -136,6 +158,7 @@ cube-single-play-v0:
   qrl: {alpha: 0.3, eval_episodes: 50}
   crl: {alpha: 3.0, eval_episodes: 50}
   hiql: {high_alpha: 3.0, low_alpha: 3.0, subgoal_steps: 10, eval_episodes: 50}
+  cgcivl: {high_alpha: 3.0, low_alpha: 3.0, subgoal_steps: 10, goal_alpha: 0.5, eval_episodes: 50}
 cube-double-play-v0:
   gcbc: {eval_episodes: 50}
   gcivl: {alpha: 10.0, eval_episodes: 50}
@@ -143,6 +166,7 @@ cube-double-play-v0:
   qrl: {alpha: 0.3, eval_episodes: 50}
   crl: {alpha: 3.0, eval_episodes: 50}
   hiql: {high_alpha: 3.0, low_alpha: 3.0, subgoal_steps: 10, eval_episodes: 50}
+  cgcivl: {high_alpha: 3.0, low_alpha: 3.0, subgoal_steps: 10, goal_alpha: 0.5, eval_episodes: 50}
 cube-triple-play-v0:
   gcbc: {eval_episodes: 50}
   gcivl: {alpha: 10.0, eval_episodes: 50}
@@ -150,6 +174,7 @@ cube-triple-play-v0:
   qrl: {alpha: 0.3, eval_episodes: 50}
   crl: {alpha: 3.0, eval_episodes: 50}
   hiql: {high_alpha: 3.0, low_alpha: 3.0, subgoal_steps: 10, eval_episodes: 50}
+  cgcivl: {high_alpha: 3.0, low_alpha: 3.0, subgoal_steps: 10, goal_alpha: 0.5, eval_episodes: 50}
 cube-quadruple-play-v0:
   gcbc: {eval_episodes: 50}
   gcivl: {alpha: 10.0, eval_episodes: 50}
@@ -157,6 +182,7 @@ cube-quadruple-play-v0:
   qrl: {alpha: 0.3, eval_episodes: 50}
   crl: {alpha: 3.0, eval_episodes: 50}
   hiql: {high_alpha: 3.0, low_alpha: 3.0, subgoal_steps: 10, eval_episodes: 50}
+  cgcivl: {high_alpha: 3.0, low_alpha: 3.0, subgoal_steps: 10, goal_alpha: 0.5, eval_episodes: 50}
 scene-play-v0:
   gcbc: {eval_episodes: 50}
   gcivl: {alpha: 10.0, eval_episodes: 50}
@@ -164,6 +190,7 @@ scene-play-v0:
   qrl: {alpha: 0.3, eval_episodes: 50}
   crl: {alpha: 3.0, eval_episodes: 50}
   hiql: {high_alpha: 3.0, low_alpha: 3.0, subgoal_steps: 10, eval_episodes: 50}
+  cgcivl: {high_alpha: 3.0, low_alpha: 3.0, subgoal_steps: 10, goal_alpha: 0.5, eval_episodes: 50}
 puzzle-3x3-play-v0:
   gcbc: {eval_episodes: 50}
   gcivl: {alpha: 10.0, eval_episodes: 50}
@@ -171,6 +198,7 @@ puzzle-3x3-play-v0:
   qrl: {alpha: 0.3, eval_episodes: 50}
   crl: {alpha: 3.0, eval_episodes: 50}
   hiql: {high_alpha: 3.0, low_alpha: 3.0, subgoal_steps: 10, eval_episodes: 50}
+  cgcivl: {high_alpha: 3.0, low_alpha: 3.0, subgoal_steps: 10, goal_alpha: 0.5, eval_episodes: 50}
 puzzle-4x4-play-v0:
   gcbc: {eval_episodes: 50}
   gcivl: {alpha: 10.0, eval_episodes: 50}
@@ -178,6 +206,7 @@ puzzle-4x4-play-v0:
   qrl: {alpha: 0.3, eval_episodes: 50}
   crl: {alpha: 3.0, eval_episodes: 50}
   hiql: {high_alpha: 3.0, low_alpha: 3.0, subgoal_steps: 10, eval_episodes: 50}
+  cgcivl: {high_alpha: 3.0, low_alpha: 3.0, subgoal_steps: 10, goal_alpha: 0.5, eval_episodes: 50}
 puzzle-4x5-play-v0:
   gcbc: {eval_episodes: 50}
   gcivl: {alpha: 10.0, eval_episodes: 50}
@@ -185,6 +214,7 @@ puzzle-4x5-play-v0:
   qrl: {alpha: 0.3, eval_episodes: 50}
   crl: {alpha: 3.0, eval_episodes: 50}
   hiql: {high_alpha: 3.0, low_alpha: 3.0, subgoal_steps: 10, eval_episodes: 50}
+  cgcivl: {high_alpha: 3.0, low_alpha: 3.0, subgoal_steps: 10, goal_alpha: 0.5, eval_episodes: 50}
 puzzle-4x6-play-v0:
   gcbc: {eval_episodes: 50}
   gcivl: {alpha: 10.0, eval_episodes: 50}
@@ -192,3 +222,4 @@ puzzle-4x6-play-v0:
   qrl: {alpha: 0.3, eval_episodes: 50}
   crl: {alpha: 3.0, eval_episodes: 50}
   hiql: {high_alpha: 3.0, low_alpha: 3.0, subgoal_steps: 10, eval_episodes: 50}
+  cgcivl: {high_alpha: 3.0, low_alpha: 3.0, subgoal_steps: 10, goal_alpha: 0.5, eval_episodes: 50}

@@ -1,9 +1,9 @@
 # CI scale: minutes on 2 CPU cores. Tiny datasets, tiny networks, few steps: it checks that the whole
 # pipeline runs and its numbers are wired through, not that the methods learn.
 name: smoke
-methods: [gcbc, gcivl, gciql, qrl, crl, hiql]
+methods: [gcbc, gcivl, gciql, qrl, crl, hiql, cgcivl]
 datasets: [pointmaze-medium-navigate-v0, pointmaze-medium-stitch-v0]
-variants: [default]
+variants: [default, nohf, noqd]   # the ablations run for CGCIVL only
 seeds: [0, 1]
 data:
   episode_scale: 0.01     # 10 of 1000 navigate episodes, 50 of 5000 stitch episodes
@@ -18,7 +18,7 @@ eval:
   final_evals: 1
 overrides:
   all:
-    train_steps: 1000
+    train_steps: 500
     batch_size: 256
     value_hidden_dims: [64, 64]
     actor_hidden_dims: [64, 64]

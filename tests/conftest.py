@@ -36,3 +36,19 @@ def chain_dataset(num_trajectories: int, length: int, dim: int = 1, seed: int = 
     enc = lambda x: np.repeat((x / length)[:, None], dim, axis=1).astype(np.float32)  # noqa: E731
     return {"observations": enc(obs), "next_observations": enc(nxt),
             "actions": np.ones((len(obs), 1), np.float32), "terminals": terminals}
+
+
+def segments_dataset(segments, copies: int, scale: float = 30.0) -> dict:
+    """Trajectories walking right from a to b for each (a, b) in `segments`, `copies` times each; state i is
+    observed at (i + 0.5) / scale (1-d), action +1. OGBench's non-compact dict form."""
+    obs, nxt, terminals = [], [], []
+    for _ in range(copies):
+        for a, b in segments:
+            states = np.arange(a, b, dtype=np.float32)
+            obs.append(states)
+            nxt.append(states + 1)
+            terminals.append(np.r_[np.zeros(len(states) - 1), 1.0])
+    enc = lambda x: ((np.concatenate(x) + 0.5) / scale)[:, None].astype(np.float32)  # noqa: E731
+    n = sum(len(o) for o in obs)
+    return {"observations": enc(obs), "next_observations": enc(nxt), "actions": np.ones((n, 1), np.float32),
+            "terminals": np.concatenate(terminals).astype(np.float32)}

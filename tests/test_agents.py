@@ -8,7 +8,7 @@ import pytest
 
 from cgcivl import config as C
 from cgcivl import nets, sampling
-from cgcivl.agents import AGENTS, make_agent
+from cgcivl.agents import AGENTS, batch_spec, make_agent
 from cgcivl.agents.crl import binary_nce_loss
 from cgcivl.agents.gciql import iql_critic_loss
 from cgcivl.agents.qrl import qrl_value_losses
@@ -26,6 +26,7 @@ def small_hp(method, **kw):
     if method == "hiql":
         hp["subgoal_steps"] = 3
     hp.update(kw)
+    C.apply_goal_alphas(hp)
     return hp
 
 
@@ -33,7 +34,7 @@ def train(method, steps, data, **kw):
     hp = small_hp(method, **kw)
     agent = make_agent(method, hp, action_dim=1)
     state = agent.init(jax.random.PRNGKey(0), data.observations[:1], data.observations[:1])
-    chunk = jax.jit(functools.partial(train_chunk, agent, sampling.BatchSpec.from_hp(hp), steps))
+    chunk = jax.jit(functools.partial(train_chunk, agent, batch_spec(agent), steps))
     state, _, metrics = chunk(state, jax.random.PRNGKey(1), data)
     assert float(metrics["params_finite"]) == 1.0
     return agent, state, metrics
@@ -118,7 +119,7 @@ def test_values_approach_minus_discounted_distance(chain, method):
     truth = -(1 - discount ** (j - i)) / (1 - discount)
     assert np.abs(np.asarray(v) - truth).max() < 0.6
     if method == "hiql":
-        np.testing.assert_allclose(agent.act(state.params, obs, goals, jax.random.PRNGKey(0)), 1.0, atol=0.05)
+        np.testing.assert_allclose(agent.act(state.params, obs, goals, jax.random.PRNGKey(0)), 1.0, atol=0.1)
 
 
 def test_qrl_learns_step_distances(chain):

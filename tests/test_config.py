@@ -36,7 +36,7 @@ def test_unknown_method_names_value_and_allowed():
     cfg = smoke()
     cfg["methods"] = ["gcivl", "sac"]
     msg = rejected(cfg)
-    assert "methods.1" in msg and "'sac' is not one of ['gcbc', 'gcivl', 'gciql', 'qrl', 'crl', 'hiql']" in msg
+    assert "methods.1" in msg and "'sac' is not one of ['gcbc', 'gcivl', 'gciql', 'qrl', 'crl', 'hiql', 'cgcivl']" in msg
 
 
 def test_unknown_dataset_lists_allowed():
@@ -104,11 +104,11 @@ def test_dataset_protocol_scales_episodes():
 def test_plan_prints_every_cell(capsys):
     assert plan.main(["--configfile", str(REPO / "config" / "smoke.yaml")]) == 0
     rows = list(csv.DictReader(_io.StringIO(capsys.readouterr().out)))
-    assert len(rows) == 6 * 2 * 2
+    assert len(rows) == 7 * 2 * 2 + 2 * 2 * 2  # + nohf and noqd for CGCIVL
     assert list(rows[0])[:5] == ["method", "dataset", "variant", "seed", "train_steps"]
     assert {"batch_size", "value_hidden_dims", "value_p_randomgoal", "actor_p_trajgoal"} <= set(rows[0])
     gcivl = next(r for r in rows if r["method"] == "gcivl")
-    assert gcivl["value_hidden_dims"] == "[64, 64]" and gcivl["train_steps"] == "1000"
+    assert gcivl["value_hidden_dims"] == "[64, 64]" and gcivl["train_steps"] == "500"
     gcbc = next(r for r in rows if r["method"] == "gcbc")
     assert gcbc["value_hidden_dims"] == "" and gcbc["actor_hidden_dims"] == "[64, 64]"  # GCBC has no value net
 

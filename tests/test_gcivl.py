@@ -7,7 +7,7 @@ import pytest
 
 from cgcivl import config as C
 from cgcivl import nets, sampling
-from cgcivl.agents import make_agent
+from cgcivl.agents import batch_spec, make_agent
 from cgcivl.agents.common import awr_weight
 from cgcivl.agents.gcivl import expectile_td_loss
 from cgcivl.train import train_chunk
@@ -55,7 +55,7 @@ def test_values_approach_minus_discounted_distance_on_a_chain():
                   value_geom_sample=False)
     agent = make_agent("gcivl", hp, action_dim=1)
     state = agent.init(jax.random.PRNGKey(0), data.observations[:1], data.observations[:1])
-    chunk = jax.jit(functools.partial(train_chunk, agent, sampling.BatchSpec.from_hp(hp), 1000))
+    chunk = jax.jit(functools.partial(train_chunk, agent, batch_spec(agent), 1000))
     key = jax.random.PRNGKey(1)
     for _ in range(4):
         state, key, _ = chunk(state, key, data)
@@ -85,7 +85,7 @@ def test_update_is_pure_and_vmappable_over_seeds():
     data = sampling.from_ogbench(chain_dataset(num_trajectories=5, length=11))
     hp = gcivl_hp()
     agent = make_agent("gcivl", hp, action_dim=1)
-    spec = sampling.BatchSpec.from_hp(hp)
+    spec = batch_spec(agent)
     keys = jax.random.split(jax.random.PRNGKey(0), 2)
     init = jax.vmap(lambda k: agent.init(k, data.observations[:1], data.observations[:1]))(keys)
     run = jax.jit(jax.vmap(functools.partial(train_chunk, agent, spec, 5), in_axes=(0, 0, None)))

@@ -56,7 +56,7 @@ def test_smoke_workflow_end_to_end(workdir):
     figs = workdir / "paper_figs" / "smoke"
     table = pd.read_csv(figs / "table1.csv")
     ran = table[table.status == "run"]
-    assert set(ran.method) == {"gcbc", "gcivl", "gciql", "qrl", "crl", "hiql"}
+    assert set(ran.method) == {"gcbc", "gcivl", "gciql", "qrl", "crl", "hiql", "cgcivl"}
     assert set(ran.dataset) == {"pointmaze-medium-navigate-v0", "pointmaze-medium-stitch-v0"}
     assert (ran.n_seeds == 2).all() and ran.success_mean.between(0, 100).all()
     assert ran.paper_mean.notna().all()
@@ -64,14 +64,25 @@ def test_smoke_workflow_end_to_end(workdir):
 
     run_dir = workdir / "results" / "smoke" / "runs" / "gcivl" / "pointmaze-medium-stitch-v0" / "default" / "seed1"
     evals = pd.read_parquet(run_dir / "eval.parquet")
-    assert len(evals) == 2 * 5 * 2  # evaluations x tasks x episodes
+    assert len(evals) == 1 * 5 * 2  # evaluations x tasks x episodes
     assert set(evals.columns) >= {"method", "dataset", "variant", "seed", "step", "task_id", "episode",
                                   "success", "episode_length"}
     run = json.loads((run_dir / "run.json").read_text())
     assert run["cell"]["seed"] == 1 and run["hyperparameters"]["batch_size"] == 256
     assert "git_commit" in run and run["versions"]["jax"]
     train = pd.read_parquet(run_dir / "train.parquet")
-    assert list(train.step) == [250, 500, 750, 1000] and train.value_loss.notna().all()
+    assert list(train.step) == [250, 500] and train.value_loss.notna().all()
+
+    for variant in ("nohf", "noqd"):
+        assert (workdir / "results" / "smoke" / "runs" / "cgcivl" / "pointmaze-medium-navigate-v0" / variant / "seed0" / "eval.parquet").exists()
+
+    # The Section 3 analysis runs on a finished run.
+    cg = workdir / "results" / "smoke" / "runs" / "cgcivl" / "pointmaze-medium-stitch-v0" / "default" / "seed0"
+    out = subprocess.run([sys.executable, "-m", "cgcivl.analysis.pairs", "--run", str(cg), "--sources", "20",
+                          "--out", str(workdir / "sec3.csv")], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    summary = pd.read_csv(workdir / "sec3.csv")
+    assert set(summary.value) == {"V_theta_v", "V_theta_d"} and "unconnected" in set(summary.pair_class)
 
     # Same config and seed again: byte-identical Parquet.
     first = (run_dir / "eval.parquet").read_bytes(), (run_dir / "train.parquet").read_bytes()

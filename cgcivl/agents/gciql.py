@@ -49,6 +49,9 @@ class GCIQL:
     def v(self, value_params, observations, goals):
         return self.value_net.apply({"params": value_params}, observations, goals)
 
+    def goal_values(self, params, observations, goals) -> dict:
+        return {"V": self.v(params["value"], observations, goals)}
+
     def value_loss(self, value_params, target_critic_params, batch):
         q = self.q(target_critic_params, batch["observations"], batch["value_goals"], batch["actions"]).min(0)
         v = self.v(value_params, batch["observations"], batch["value_goals"])

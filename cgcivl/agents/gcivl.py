@@ -14,7 +14,8 @@ import jax
 import optax
 
 from cgcivl import nets
-from cgcivl.agents.common import State, apply_gradients, awr_weight, clip_actions, init_state
+from cgcivl.agents.common import State, apply_gradients, init_state
+from cgcivl.agents.policies import FlatAWR
 
 
 def expectile_td_loss(v, v_target, next_v_target, rewards, masks, discount, expectile):
@@ -33,19 +34,21 @@ class GCIVL:
     def __init__(self, hp: dict, action_dim: int):
         self.hp = hp
         self.value_net = nets.GCValue(tuple(hp["value_hidden_dims"]), layer_norm=hp["layer_norm"], num_ensemble=2)
-        self.actor_net = nets.GCGaussianActor(tuple(hp["actor_hidden_dims"]), action_dim, const_std=hp["const_std"])
+        self.policy = FlatAWR(hp["actor_hidden_dims"], action_dim, hp["const_std"], hp["alpha"])
         self.optimizer = optax.adam(hp["lr"])
 
     def init(self, key, observations, goals) -> State:
         k_value, k_actor, k_state = jax.random.split(key, 3)
-        params = {
-            "value": self.value_net.init(k_value, observations, goals)["params"],
-            "actor": self.actor_net.init(k_actor, observations, goals)["params"],
-        }
+        params = {"value": self.value_net.init(k_value, observations, goals)["params"],
+                  **self.policy.init(k_actor, observations, goals)}
         return init_state(k_state, params, ("value",), self.optimizer)
 
     def value(self, value_params, observations, goals):
         return self.value_net.apply({"params": value_params}, observations, goals)
+
+    def goal_values(self, params, observations, goals) -> dict:
+        """Named value estimates V(s, g), each [B] (for the value analysis)."""
+        return {"V": self.value(params["value"], observations, goals).mean(0)}
 
     def value_loss(self, value_params, target_value_params, batch):
         """Eq. (11): expectile TD regression of the twin V onto targets from the target network."""
@@ -56,26 +59,14 @@ class GCIVL:
                                  self.hp["expectile"])
         return loss, {"value_loss": loss, "v_mean": v.mean(), "v_max": v.max(), "v_min": v.min()}
 
-    def actor_loss(self, actor_params, value_params, batch):
-        """AWR on V's one-step advantage (the flat counterpart of Eq. 15)."""
-        v = self.value(value_params, batch["observations"], batch["actor_goals"]).mean(0)
-        next_v = self.value(value_params, batch["next_observations"], batch["actor_goals"]).mean(0)
-        adv = jax.lax.stop_gradient(next_v - v)
-        weight = awr_weight(adv, self.hp["alpha"])
-        mean, log_std = self.actor_net.apply({"params": actor_params}, batch["observations"], batch["actor_goals"])
-        log_prob = nets.gaussian_log_prob(mean, log_std, batch["actions"])
-        loss = -(weight * log_prob).mean()
-        return loss, {"actor_loss": loss, "adv": adv.mean(), "bc_log_prob": log_prob.mean(),
-                      "mse": ((mean - batch["actions"]) ** 2).mean()}
-
     def total_loss(self, params, target_params, batch, rng):
         value_loss, value_info = self.value_loss(params["value"], target_params["value"], batch)
-        actor_loss, actor_info = self.actor_loss(params["actor"], jax.lax.stop_gradient(params["value"]), batch)
+        frozen = jax.lax.stop_gradient(params["value"])
+        actor_loss, actor_info = self.policy.loss(params, lambda o, g: self.value(frozen, o, g).mean(0), batch)
         return value_loss + actor_loss, {**value_info, **actor_info}
 
     def update(self, state: State, batch) -> tuple[State, dict]:
         return apply_gradients(state, self.total_loss, batch, self.optimizer, self.hp["tau"])
 
     def act(self, params, observations, goals, key, temperature=0.0):
-        mean, log_std = self.actor_net.apply({"params": params["actor"]}, observations, goals)
-        return clip_actions(nets.gaussian_sample(key, mean, log_std, temperature))
+        return self.policy.act(params, observations, goals, key, temperature)

@@ -64,6 +64,10 @@ class QRL:
     def distance(self, value_params, z_s, z_g):
         return self._v(value_params, nets.GCIQEValue.distance, z_s, z_g)
 
+    def goal_values(self, params, observations, goals) -> dict:
+        """-d(s, g): QRL's distances are in steps (undiscounted), unlike the other agents' values."""
+        return {"minus_d": -self.value_net.apply({"params": params["value"]}, observations, goals)}
+
     def predict_next(self, dynamics_params, z, actions):
         return z + self.dynamics_net.apply({"params": dynamics_params}, jnp.concatenate([z, actions], -1))
 

@@ -13,6 +13,7 @@ rule train:
         eval=f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/eval.parquet",
         train=f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/train.parquet",
         run=f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/run.json",
+        params=f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/params.msgpack",
     params:
         hp=lambda w: C.resolve(config, cell_of(w)),
         progress=config["run"]["progress"],

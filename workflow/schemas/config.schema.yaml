@@ -17,7 +17,7 @@ properties:
     type: array
     minItems: 1
     uniqueItems: true
-    items: {enum: [gcbc, gcivl, gciql, qrl, crl, hiql]}
+    items: {enum: [gcbc, gcivl, gciql, qrl, crl, hiql, cgcivl]}
   datasets:
     description: datasets to generate and train on
     type: array
@@ -36,7 +36,9 @@ properties:
     type: array
     minItems: 1
     uniqueItems: true
-    items: {enum: [default]}
+    # `default`, or parts joined by '_': nohf, noqd (CGCIVL's ablations), alpha<x> (Eq. 4's alpha, GCIVL,
+    # HIQL, CGCIVL), eta<x> (CGCIVL's penalty coefficient); checked by cgcivl.config.parse_variant
+    items: {type: string, minLength: 1}
     default: [default]
   seeds:
     description: training seeds; each is one cell per method x dataset x variant
@@ -114,6 +116,7 @@ properties:
       qrl: {$ref: "#/$defs/hyperparameters"}
       crl: {$ref: "#/$defs/hyperparameters"}
       hiql: {$ref: "#/$defs/hyperparameters"}
+      cgcivl: {$ref: "#/$defs/hyperparameters"}
 $defs:
   hidden_dims:
     type: array
@@ -159,3 +162,17 @@ $defs:
       high_alpha: {type: number, minimum: 0}
       low_alpha: {type: number, minimum: 0}
       low_actor_rep_grad: {type: boolean}
+      goal_alpha: {$ref: "#/$defs/probability"}
+      distill_alpha: {$ref: "#/$defs/probability"}
+      distill_geom_sample: {type: boolean}
+      eta: {type: number, minimum: 0}
+      rho: {type: number, minimum: 0}
+      penalty_phi: {enum: [softplus, linear]}
+      penalty_phi_scale: {type: number, exclusiveMinimum: 0}
+      penalty_phi_offset: {type: number}
+      distill_mask_low: {type: number}
+      distill_mask_high: {type: number}
+      policy_value: {enum: [theta_v, theta_d]}
+      flat_alpha: {type: number, minimum: 0}
+      hierarchical: {type: boolean}
+      quasimetric_distillation: {type: boolean}

@@ -1,0 +1,217 @@
+"""CGCIVL: Eq. 11-15 on hand-computed batches, the quasimetric after training, the ablation variants and
+the Section 3 value analysis on a handmade dataset with known answers."""
+import functools
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+from cgcivl import config as C
+from cgcivl import sampling
+from cgcivl.agents import batch_spec, make_agent
+from cgcivl.agents.cgcivl import distillation_loss, penalty_phi
+from cgcivl.agents.policies import awr_regression
+from cgcivl.analysis.pairs import analyse
+from cgcivl.train import train_chunk
+from conftest import REPO, chain_dataset, segments_dataset
+
+
+def hp_for(**kw):
+    hp = dict(C.agent_defaults()["cgcivl"])
+    hp.update(value_hidden_dims=[64, 64], actor_hidden_dims=[64, 64], batch_size=256, lr=1e-3, latent_dim=64)
+    hp.update(kw)
+    C.apply_goal_alphas(hp)
+    return hp
+
+
+def train(data, steps, **kw):
+    hp = hp_for(**kw)
+    agent = make_agent("cgcivl", hp, action_dim=1)
+    state = agent.init(jax.random.PRNGKey(0), data.observations[:1], data.observations[:1])
+    chunk = jax.jit(functools.partial(train_chunk, agent, batch_spec(agent), steps))
+    state, _, metrics = chunk(state, jax.random.PRNGKey(1), data)
+    assert float(metrics["params_finite"]) == 1.0
+    return agent, state, metrics
+
+
+# --- Eq. 12, 13 and the open choices, hand-computed ------------------------------------------------------
+
+def test_penalty_phi_is_increasing_convex_and_matches_formula():
+    v = jnp.linspace(-800.0, 50.0, 200)
+    phi = np.asarray(penalty_phi(v, "softplus", 100.0, 5.0))
+    np.testing.assert_allclose(phi[-1], 100 * np.log1p(np.exp(5 + 0.5)), rtol=1e-5)
+    assert (np.diff(phi) > 0).all() and (np.diff(phi, 2) > -1e-4).all()
+    np.testing.assert_array_equal(penalty_phi(v, "linear", 100.0, 5.0), v)
+    with pytest.raises(ValueError, match="allowed 'softplus', 'linear'"):
+        penalty_phi(v, "cubic", 1.0, 0.0)
+
+
+def test_distillation_loss_masks_the_band():
+    v_target = jnp.array([-1.0, -2.0, -3.0, -4.0])
+    v_d = jnp.array([-1.5, -1.0, -3.0, -6.0])  # errors 0.5 (in band), -1.0, 0.0 (in band), 2.0
+    loss, masked = distillation_loss(v_target, v_d, 0.0, 1.0)
+    assert float(loss) == pytest.approx((1.0 + 4.0) / 4)
+    assert float(masked) == pytest.approx(0.5)
+    loss, _ = distillation_loss(v_target, v_d, 1.0, 0.0)  # empty band: plain squared error
+    assert float(loss) == pytest.approx((0.25 + 1.0 + 0.0 + 4.0) / 4)
+
+
+def stub_values(agent):
+    """Replace both value heads by known functions of (s, g) (1-d): V_v = (-|g - s| * [1, 2]) and
+    V_d = -2 |g - s|, so every term of Eq. 12 and 13 can be computed by hand."""
+    agent.v_theta_v = lambda p, o, g: -jnp.abs(g - o)[:, 0] * jnp.array([[1.0], [2.0]]) - p  # p: offset
+    agent.v_theta_d = lambda p, o, g: -2.0 * jnp.abs(g - o)[:, 0] - p
+
+
+def test_eq12_and_eq13_on_a_hand_computed_batch():
+    hp = hp_for(rho=0.5, eta=0.1, penalty_phi="linear", distill_mask_low=0.0, distill_mask_high=0.0,
+                discount=0.5, expectile=0.5)
+    agent = make_agent("cgcivl", hp, action_dim=1)
+    stub_values(agent)
+    batch = {k: jnp.array(v)[:, None] for k, v in dict(observations=[0.0, 1.0], next_observations=[1.0, 2.0],
+             value_goals=[1.0, 1.0], random_goals=[3.0, 0.0], distill_goals=[2.0, 1.0]).items()}
+    batch["rewards"], batch["masks"] = jnp.array([-1.0, 0.0]), jnp.array([1.0, 0.0])
+    # theta_v (Eq. 13), offset 0 online and target: V_v(s, g) = -|g - s| * (1, 2) per member.
+    # TD: member i: q = r + 0.5 m V_i(s', g) = (-1 + 0, 0) for both members (s' = g on row 0), v_i(s, g) =
+    # (-1, 0) * (1, 2) -> diffs (0, 0) and (1, 0); expectile 0.5 weighs all by 0.5: 0 + 0.5 * 0.5 = 0.25.
+    # Align: V_v(s, g') = (-3, -1) * (1, 2), V_d(s, g') = (-6, -2): (9 + 1) / 2 + (0 + 0) / 2 = 5, times rho.
+    loss, info = agent.value_loss(0.0, 0.0, 0.0, batch)
+    assert float(info["td_loss"]) == pytest.approx(0.25)
+    assert float(info["align_loss"]) == pytest.approx(0.5 * 5.0)
+    assert float(loss) == pytest.approx(0.25 + 2.5)
+    # theta_d (Eq. 12): target mean_i V_v(s, g_d) = (-2, 0) * 1.5 = (-3, 0), V_d = (-4, 0): errors (1, 0);
+    # an empty-width band [0, 0] masks the exact pair: distill = (1 + 0) / 2 with half masked. Penalty,
+    # phi linear: eta * mean V_d(s, g') = 0.1 * (-6 - 2) / 2 = -0.4.
+    d_loss, d_info = agent.dist_loss(0.0, 0.0, batch)
+    assert float(d_info["distill_loss"]) == pytest.approx(0.5)
+    assert float(d_info["distill_masked"]) == pytest.approx(0.5)
+    assert float(d_info["penalty_loss"]) == pytest.approx(-0.4)
+    assert float(d_loss) == pytest.approx(0.1)
+
+
+def test_noqd_penalises_v_theta_v_directly():
+    hp = hp_for(eta=0.1, penalty_phi="linear", quasimetric_distillation=False, discount=0.5, expectile=0.5)
+    agent = make_agent("cgcivl", hp, action_dim=1)
+    stub_values(agent)
+    batch = {k: jnp.array(v)[:, None] for k, v in dict(observations=[0.0, 1.0], next_observations=[1.0, 2.0],
+             value_goals=[1.0, 1.0], random_goals=[3.0, 0.0]).items()}
+    batch["rewards"], batch["masks"] = jnp.array([-1.0, 0.0]), jnp.array([1.0, 0.0])
+    loss, info = agent.value_loss(0.0, 0.0, None, batch)
+    # Penalty: eta * sum_i mean_b V_i(s, g') = 0.1 * ((-3 - 1) / 2 + (-6 - 2) / 2) = -0.6
+    assert float(info["penalty_loss"]) == pytest.approx(-0.6)
+    assert float(loss) == pytest.approx(0.25 - 0.6)
+    assert [name for name, _ in agent.extra_goals] == ["random"]
+
+
+class FixedActor:
+    """An actor net whose output is known: mean 0, log_std 0."""
+    @staticmethod
+    def apply(params, obs, inputs):
+        return jnp.zeros((obs.shape[0], 1)), jnp.zeros((obs.shape[0], 1))
+
+
+def test_eq14_15_awr_regression_hand_computed():
+    v_fn = lambda o, g: -(g - o)[:, 0]  # noqa: E731
+    obs, nxt, goals = jnp.array([[0.0], [0.0]]), jnp.array([[0.5], [0.1]]), jnp.array([[1.0], [1.0]])
+    targets = jnp.array([[1.0], [0.0]])
+    loss, adv, log_prob = awr_regression(FixedActor, None, v_fn, obs, goals, nxt, goals, targets, 3.0)
+    np.testing.assert_allclose(adv, [0.5, 0.1], rtol=1e-6)
+    lp = np.array([-0.5, 0.0]) - 0.5 * np.log(2 * np.pi)
+    expected = -np.mean(np.exp(3.0 * np.array([0.5, 0.1])) * lp)
+    assert float(loss) == pytest.approx(expected, rel=1e-6)
+
+
+# --- the trained agent --------------------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def chain():
+    return sampling.from_ogbench(chain_dataset(num_trajectories=20, length=11))
+
+
+def test_quasimetric_head_satisfies_triangle_inequality_after_training(chain):
+    agent, state, metrics = train(chain, 1500, goal_alpha=0.5, subgoal_steps=2)
+    assert float(metrics["distill_loss"]) < 5.0
+    x = jax.random.uniform(jax.random.PRNGKey(0), (2000, 1))
+    y = jax.random.uniform(jax.random.PRNGKey(1), (2000, 1))
+    z = jax.random.uniform(jax.random.PRNGKey(2), (2000, 1))
+    d = lambda a, b: -np.asarray(agent.v_theta_d(state.params["dist"], a, b))  # noqa: E731
+    assert (d(x, z) <= d(x, y) + d(y, z) + 1e-4).all()
+    assert (d(x, y) >= 0).all() and np.allclose(d(x, x), 0.0, atol=1e-5)
+
+
+@pytest.mark.parametrize("variant, params", [("default", {"value", "dist", "high_actor", "low_actor"}),
+                                             ("nohf", {"value", "dist", "actor"}),
+                                             ("noqd", {"value", "high_actor", "low_actor"})])
+def test_variants_build_the_ablated_agent(chain, variant, params):
+    cfg = C.load(REPO / "config" / "smoke.yaml")
+    cfg["variants"] = [variant]
+    hp = C.resolve(cfg, C.Cell("cgcivl", "pointmaze-medium-stitch-v0", variant, 0))
+    agent = make_agent("cgcivl", hp, action_dim=1)
+    state = agent.init(jax.random.PRNGKey(0), chain.observations[:1], chain.observations[:1])
+    assert set(state.params) == params
+    state, _ = jax.jit(agent.update)(state, sampling.sample_batch(jax.random.PRNGKey(1), chain, batch_spec(agent)))
+    a = agent.act(state.params, chain.observations[:4], chain.observations[4:8], jax.random.PRNGKey(2))
+    assert a.shape == (4, 1) and float(jnp.abs(a).max()) <= 1.0
+
+
+def test_alpha_and_eta_variants_resolve():
+    cfg = C.load(REPO / "config" / "smoke.yaml")
+    cfg["variants"] = ["default", "alpha0.3_eta0.1", "nohf"]
+    cfg = C.load(cfg)
+    hp = C.resolve(cfg, C.Cell("cgcivl", "pointmaze-medium-stitch-v0", "alpha0.3_eta0.1", 0))
+    assert hp["goal_alpha"] == 0.3 and hp["eta"] == 0.1
+    assert hp["value_p_trajgoal"] == pytest.approx(0.8 * 0.3) and hp["value_p_randomgoal"] == pytest.approx(0.8 * 0.7)
+    stitch = C.resolve(cfg, C.Cell("cgcivl", "pointmaze-medium-stitch-v0", "default", 0))
+    navigate = C.resolve(cfg, C.Cell("cgcivl", "pointmaze-medium-navigate-v0", "default", 0))
+    assert stitch["goal_alpha"] == 0.5 and navigate["goal_alpha"] == 0.9  # Appendix C.3
+    assert navigate["distill_p_trajgoal"] == pytest.approx(0.8 * 0.8)
+    cells = C.cells(cfg)
+    assert {c.variant for c in cells if c.method == "gcivl"} == {"default"}  # eta and nohf are CGCIVL's
+    assert {c.variant for c in cells if c.method == "cgcivl"} == {"default", "alpha0.3_eta0.1", "nohf"}
+
+
+@pytest.mark.parametrize("variant, message", [("alpha1.5", "alpha=1.5 outside [0, 1]"),
+                                              ("nohq", "unknown part 'nohq'")])
+def test_bad_variants_are_refused(variant, message):
+    cfg = C.load(REPO / "config" / "smoke.yaml")
+    cfg["variants"] = [variant]
+    with pytest.raises(C.ConfigError, match=message.replace("[", r"\[").replace("]", r"\]")):
+        C.load(cfg)
+
+
+def test_paper_step_counts():
+    paper = C.load(REPO / "config" / "paper.yaml")
+    hp = C.resolve(paper, C.Cell("cgcivl", "pointmaze-giant-stitch-v0", "default", 0))
+    assert hp["train_steps"] == 1_000_000 and hp["batch_size"] == 1024
+    assert hp["actor_hidden_dims"] == [256, 256] and hp["value_hidden_dims"] == [512, 512, 512]
+    assert hp["eta"] == 0.01 and hp["distill_alpha"] == 0.8 and hp["discount"] == 0.995
+
+
+# --- Section 3 ------------------------------------------------------------------------------------------------
+
+def test_section3_value_analysis_on_a_handmade_dataset():
+    """Two overlapping trajectories 0..5 and 4..9 (so 1 -> 8 is connected only across trajectories) and a
+    separate corridor 20..29: pairs from one region to the other, or backwards, are unconnected."""
+    d = segments_dataset([(0, 6), (4, 10), (20, 30)], copies=10)
+    data = sampling.from_ogbench(d)
+    pairs_kw = dict(num_sources=100, goals_per_source=32)
+
+    hp = dict(C.agent_defaults()["gcivl"])
+    hp.update(value_hidden_dims=[64, 64], actor_hidden_dims=[64, 64], batch_size=256, lr=1e-3)
+    gcivl = make_agent("gcivl", hp, action_dim=1)
+    state = gcivl.init(jax.random.PRNGKey(0), data.observations[:1], data.observations[:1])
+    state, _, _ = jax.jit(functools.partial(train_chunk, gcivl, batch_spec(gcivl), 4000))(state, jax.random.PRNGKey(1), data)
+    pairs, summary = analyse(gcivl, state.params, d, hp["discount"], **pairs_kw)
+    assert set(pairs.pair_class) == {"in_trajectory", "connected", "unconnected"}
+    cross = pairs[(pairs.pair_class == "connected")]
+    assert ((d["observations"][cross.goal, 0] * 30 - 0.5).round() > 5).any()  # stitched pairs exist
+    g_unc = summary[(summary.value == "V") & (summary.pair_class == "unconnected")].iloc[0]
+    assert g_unc.overestimate_fraction == 1.0 and g_unc.error_mean > 50  # GCIVL: far above -1 / (1 - gamma)
+
+    agent, state, _ = train(data, 4000, goal_alpha=0.5, subgoal_steps=2)
+    pairs, summary = analyse(agent, state.params, d, agent.hp["discount"], **pairs_kw)
+    c_unc = summary[(summary.value == "V_theta_v") & (summary.pair_class == "unconnected")].iloc[0]
+    c_rank = summary[(summary.value == "V_theta_v") & (summary.pair_class == "ranking")].iloc[0]
+    assert c_rank.all_unconnected_below_connected == 1.0  # every unconnected goal below every connected one
+    assert c_unc.error_mean < g_unc.error_mean - 20       # the penalty pulls unconnected values down
