@@ -10,6 +10,7 @@ per-dataset flags (config/per_dataset.yaml) and the collection protocol (config/
 from __future__ import annotations
 
 import copy
+import functools
 import hashlib
 import json
 import re
@@ -55,9 +56,17 @@ class Cell:
         return f"runs/{self.method}/{self.dataset}/{self.variant}/seed{self.seed}"
 
 
-def _load_yaml(path: Path) -> dict:
+@functools.lru_cache(maxsize=None)
+def _parse_yaml(path: Path, mtime: float):
     with open(path) as f:
         return yaml.safe_load(f)
+
+
+def _load_yaml(path: Path) -> dict:
+    """A fresh copy of a YAML file's content (parsed once per file version: resolving every cell of the
+    paper config reads the hyperparameter files hundreds of times)."""
+    path = Path(path)
+    return copy.deepcopy(_parse_yaml(path.resolve(), path.stat().st_mtime))
 
 
 def agent_defaults() -> dict:
