@@ -76,6 +76,7 @@ def synthetic_data(num_traj: int = 1000, length: int = 1000, ob_dim: int = 2, ac
 def agent_hp(method: str, size: str) -> dict:
     hp = dict(C.agent_defaults()[method])
     hp.update({k: v for k, v in SIZES[size].items() if k in hp})
+    C.apply_goal_alphas(hp)
     return hp
 
 
@@ -100,24 +101,24 @@ def bench_cgcivl_breakdown(size: str = "paper") -> list[dict]:
 
     data = synthetic_data()
     hp = agent_hp("cgcivl", size)
-    C.apply_goal_alphas(hp)
     agent = make_agent("cgcivl", hp, data.actions.shape[1])
     state = agent.init(jax.random.PRNGKey(0), data.observations[:1], data.observations[:1])
     batch = jax.jit(sampling.sample_batch, static_argnums=2)(jax.random.PRNGKey(1), data, batch_spec(agent))
-    p, t = state.params, state.target_params
-    frozen = jax.lax.stop_gradient(p)
+    sg = jax.lax.stop_gradient
+    # Everything is an argument (not a closed-over constant), so XLA cannot fold any part away.
     parts = {
-        "sample_batch": jax.jit(lambda k: sampling.sample_batch(k, data, batch_spec(agent))),
-        "theta_v (Eq. 11+13)": jax.jit(jax.grad(lambda v: agent.value_loss(v, t["value"], p["dist"], batch)[0])),
-        "theta_d (Eq. 12)": jax.jit(jax.grad(lambda d: agent.dist_loss(d, frozen["value"], batch)[0])),
-        "policy (Eq. 14+15)": jax.jit(jax.grad(lambda q: agent.actor_loss({**frozen, **q}, frozen, batch)[0])),
-        "whole update": jax.jit(agent.update),
+        "sample_batch": lambda st, b, k: sampling.sample_batch(k, data, batch_spec(agent)),
+        "theta_v (Eq. 11+13)": lambda st, b, k: jax.grad(lambda v: agent.value_loss(
+            v, st.target_params["value"], sg(st.params["dist"]), b)[0])(st.params["value"]),
+        "theta_d (Eq. 12)": lambda st, b, k: jax.grad(lambda d: agent.dist_loss(
+            d, sg(st.params["value"]), b)[0])(st.params["dist"]),
+        "policy (Eq. 14+15)": lambda st, b, k: jax.grad(lambda p: agent.actor_loss(
+            {**sg(st.params), **p}, sg(st.params), b)[0])({n: st.params[n] for n in ("high_actor", "low_actor")}),
+        "whole update": lambda st, b, k: agent.update(st, b),
     }
-    args = {"sample_batch": (jax.random.PRNGKey(2),), "theta_v (Eq. 11+13)": (p["value"],),
-            "theta_d (Eq. 12)": (p["dist"],), "whole update": (state, batch),
-            "policy (Eq. 14+15)": ({k: p[k] for k in ("high_actor", "low_actor")},)}
+    key = jax.random.PRNGKey(2)
     return [{"name": "cgcivl_part_ms", "method": name, "size": f"{size} (batch {hp['batch_size']})",
-             "value": timeit(fn, *args[name]) * 1e3, "unit": "ms"} for name, fn in parts.items()]
+             "value": timeit(jax.jit(fn), state, batch, key) * 1e3, "unit": "ms"} for name, fn in parts.items()]
 
 
 def bench_agents(sizes) -> list[dict]:

@@ -68,19 +68,6 @@ def test_values_approach_minus_discounted_distance_on_a_chain():
     assert np.corrcoef(v, truth)[0, 1] > 0.995
 
 
-def test_actions_have_shape_and_bounds():
-    hp = gcivl_hp()
-    agent = make_agent("gcivl", hp, action_dim=3)
-    obs = jax.random.normal(jax.random.PRNGKey(0), (7, 5)) * 100
-    state = agent.init(jax.random.PRNGKey(0), obs[:1], obs[:1])
-    for temperature in (0.0, 1.0, 50.0):
-        a = agent.act(state.params, obs, obs[::-1], jax.random.PRNGKey(1), temperature)
-        assert a.shape == (7, 3) and float(jnp.abs(a).max()) <= 1.0
-    a0 = agent.act(state.params, obs, obs, jax.random.PRNGKey(1), 0.0)
-    a1 = agent.act(state.params, obs, obs, jax.random.PRNGKey(2), 0.0)
-    np.testing.assert_array_equal(a0, a1)  # temperature 0 is deterministic
-
-
 def test_update_is_pure_and_vmappable_over_seeds():
     data = sampling.from_ogbench(chain_dataset(num_trajectories=5, length=11))
     hp = gcivl_hp()

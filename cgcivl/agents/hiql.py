@@ -1,8 +1,8 @@
 """HIQL: hierarchical implicit Q-learning (Park et al., 2023), as OGBench runs it.
 
-Value: GCIVL's twin expectile value (Eq. 11), on inputs [s; phi([s; g])] with phi a learned subgoal
-representation (length-normalised, rep_dim 10) trained only through the value loss (target network
-included, with its own copy of phi).
+Value: GCIVL's twin expectile value (Eq. 11, inherited), on inputs [s; phi([s; g])] with phi a learned
+subgoal representation (length-normalised, rep_dim 10) trained only through the value loss (the target
+network has its own copy of phi).
 Policy: the two-level AWR of `policies.Hierarchical` (the paper's Eq. 14, 15) on the mean of the twin
 values; the low level reads phi without gradient unless `low_actor_rep_grad` (OGBench: False).
 """
@@ -14,12 +14,11 @@ import jax
 import optax
 
 from cgcivl import nets
-from cgcivl.agents.common import State, apply_gradients, init_state
-from cgcivl.agents.gcivl import expectile_td_loss
+from cgcivl.agents.gcivl import GCIVL
 from cgcivl.agents.policies import Hierarchical
 
 
-class HIQL:
+class HIQL(GCIVL):
     def __init__(self, hp: dict, action_dim: int):
         self.hp = hp
         self.value_net = nets.RepGCValue(tuple(hp["value_hidden_dims"]), hp["rep_dim"], hp["layer_norm"], num_ensemble=2)
@@ -27,28 +26,8 @@ class HIQL:
                                    hp["high_alpha"], hp["low_alpha"])
         self.optimizer = optax.adam(hp["lr"])
 
-    def init(self, key, observations, goals) -> State:
-        k_v, k_pi, k_state = jax.random.split(key, 3)
-        params = {"value": self.value_net.init(k_v, observations, goals)["params"],
-                  **self.policy.init(k_pi, observations, goals)}
-        return init_state(k_state, params, ("value",), self.optimizer)
-
-    def value(self, value_params, observations, goals):
-        return self.value_net.apply({"params": value_params}, observations, goals)
-
-    def goal_values(self, params, observations, goals) -> dict:
-        return {"V": self.value(params["value"], observations, goals).mean(0)}
-
     def goal_rep(self, value_params, observations, goals):
         return self.value_net.apply({"params": value_params}, observations, goals, method=nets.RepGCValue.rep)
-
-    def value_loss(self, value_params, target_value_params, batch):
-        next_v_t = self.value(target_value_params, batch["next_observations"], batch["value_goals"])
-        v_t = self.value(target_value_params, batch["observations"], batch["value_goals"])
-        v = self.value(value_params, batch["observations"], batch["value_goals"])
-        loss = expectile_td_loss(v, v_t, next_v_t, batch["rewards"], batch["masks"], self.hp["discount"],
-                                 self.hp["expectile"])
-        return loss, {"value_loss": loss, "v_mean": v.mean(), "v_max": v.max(), "v_min": v.min()}
 
     def total_loss(self, params, target_params, batch, rng):
         value_loss, vi = self.value_loss(params["value"], target_params["value"], batch)
@@ -58,9 +37,3 @@ class HIQL:
         low_rep_fn = functools.partial(self.goal_rep, params["value"]) if self.hp["low_actor_rep_grad"] else None
         actor_loss, ai = self.policy.loss(params, v_fn, rep_fn, batch, low_rep_fn)
         return value_loss + actor_loss, {**vi, **ai}
-
-    def update(self, state: State, batch) -> tuple[State, dict]:
-        return apply_gradients(state, self.total_loss, batch, self.optimizer, self.hp["tau"])
-
-    def act(self, params, observations, goals, key, temperature=0.0):
-        return self.policy.act(params, observations, goals, key, temperature)
