@@ -257,6 +257,7 @@ def dataset_protocol(cfg: dict, dataset: str) -> dict:
     proto = dict(dataset_protocols()[dataset])
     scale = cfg["data"]["episode_scale"]
     full = proto["num_train_episodes"]
+    proto["num_full_train_episodes"] = full
     proto["num_train_episodes"] = max(1, round(full * scale))
     # OGBench collects num_train_episodes // 10 validation episodes; at least one so the file exists
     # with content at tiny scales.

@@ -18,6 +18,7 @@ import pandas as pd
 from tqdm import tqdm
 
 from cgcivl import io, sampling
+from cgcivl.data import format as fmt
 from cgcivl.results import final_success
 from cgcivl.agents import batch_spec, make_agent
 from cgcivl.config import Cell
@@ -67,6 +68,9 @@ def train_cell(cell: Cell, hp: dict, dataset_path, out_dir, config_hash: str = "
     run.json into `out_dir` (run.json last: its presence marks a finished run)."""
     out_dir = Path(out_dir)
     start = time.perf_counter()
+    evaluator = Evaluator(cell.dataset, hp["eval_episodes"], hp["eval_tasks"])
+    env = evaluator.envs[0]
+    fmt.validate_file(dataset_path, ob_dim=env.observation_space.shape[0], act_dim=env.action_space.shape[0])
     data = sampling.load(dataset_path)
     action_dim = data.actions.shape[1]
     agent = make_agent(cell.method, hp, action_dim)
@@ -82,7 +86,6 @@ def train_cell(cell: Cell, hp: dict, dataset_path, out_dir, config_hash: str = "
     compile_time = time.perf_counter() - t0
     act = jax.jit(lambda params, obs, goals: agent.act(params, obs, goals, jax.random.PRNGKey(0), 0.0))
 
-    evaluator = Evaluator(cell.dataset, hp["eval_episodes"], hp["eval_tasks"])
     train_rows, eval_rows = [], []
     train_time = eval_time = 0.0
     key = k_train

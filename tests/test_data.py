@@ -92,7 +92,8 @@ def test_validator_accepts_generated(tiny_pointmaze):
     (lambda a: a.pop("actions"), "missing keys ['actions']"),
     (lambda a: a.__setitem__("observations", np.where(np.arange(len(a["observations"]))[:, None] == 7, np.nan, a["observations"]).astype(np.float32)), "non-finite value at row 7"),
     (lambda a: [a.__setitem__(k, v[:-10]) for k, v in list(a.items())], "the last episode has no terminal"),
-    (lambda a: a.__setitem__("terminals", a["terminals"].astype(np.float32)), "dtype float32, expected bool"),
+    (lambda a: a.__setitem__("terminals", a["terminals"] * np.float32(2)), "values other than 0/1"),
+    (lambda a: a.__setitem__("actions", a["actions"].astype(np.int32)), "expected a float type"),
 ])
 def test_validator_rejects_bad_files(tiny_pointmaze, tmp_path, corrupt, reason):
     arrays = good_arrays(tiny_pointmaze)
@@ -113,3 +114,79 @@ def test_validator_rejects_wrong_obs_dim_and_truncated_zip(tiny_pointmaze, tmp_p
         fmt.validate_file(truncated)
     with pytest.raises(fmt.DatasetError, match="does not exist"):
         fmt.validate_file(tmp_path / "missing.npz")
+
+
+@pytest.mark.parametrize("dataset, buttons", [("cube-double-play-v0", None), ("scene-play-v0", 2),
+                                              ("puzzle-3x3-play-v0", 9)])
+def test_manipspace_play_generation(tmp_path, dataset, buttons):
+    from cgcivl import config as C
+    from cgcivl.data.generate import generate
+
+    proto = dict(C.dataset_protocols()[dataset])
+    proto.update(dataset=dataset, num_train_episodes=2, num_val_episodes=1, max_episode_steps=60, seed=1)
+    path = tmp_path / f"{dataset}.npz"
+    generate(proto, path, show_progress=False)
+    env = __import__("ogbench").make_env_and_datasets(dataset, env_only=True)
+    fmt.validate_file(path, num_episodes=2, max_episode_steps=60, ob_dim=env.observation_space.shape[0],
+                      act_dim=env.action_space.shape[0])
+    with np.load(path) as f:
+        if buttons is None:
+            assert "button_states" not in f.files
+        else:
+            assert f["button_states"].dtype == np.int64 and f["button_states"].shape == (120, buttons)
+            assert set(np.unique(f["button_states"])) <= {0, 1}
+        assert np.abs(f["actions"]).max() <= 1.0 and np.abs(np.diff(f["observations"], axis=0)).max() > 0
+
+
+def test_scene_health_check():
+    from cgcivl.data.manipspace import scene_episode_ok
+
+    qpos = np.zeros((5, 25), np.float32)
+    qpos[:, 14:17] = [0.4, 0.0, 0.02]
+    assert scene_episode_ok(qpos)
+    qpos[2, 15] = 0.29                                  # cube behind the visible area
+    assert not scene_episode_ok(qpos)
+    qpos[2, 15], qpos[3, 15:17] = 0.0, [-0.31, 0.07]    # in front, at drawer height: fine
+    assert scene_episode_ok(qpos)
+    qpos[3, 16] = 0.02                                  # in front, not in the drawer
+    assert not scene_episode_ok(qpos)
+
+
+def test_p_stack_ranges():
+    from cgcivl.data.manipspace import episode_p_stack
+
+    np.random.seed(0)
+    assert episode_p_stack("cube-single-v0") == 0.0
+    draws = [episode_p_stack("cube-quadruple-v0") for _ in range(200)]
+    assert 0.1 <= min(draws) and max(draws) <= 0.5
+    assert episode_p_stack("scene-v0") == 0.5 and episode_p_stack("puzzle-4x4-v0") == 0.5
+
+
+def test_official_files_are_validated_and_used(tiny_pointmaze, tmp_path):
+    from cgcivl.data.generate import prepare
+
+    path, proto = tiny_pointmaze
+    official = tmp_path / "official"
+    official.mkdir()
+    for src in (path, fmt.val_path(path)):
+        (official / src.name).write_bytes(src.read_bytes())
+    proto = {**proto, "num_full_train_episodes": 4}  # the full protocol an official file must match
+    out = tmp_path / "run" / path.name
+    side = prepare(proto, out, official_dir=official, show_progress=False)
+    assert side["source"] == "official" and out.read_bytes() == path.read_bytes()
+    assert json.loads(open(str(out) + ".json").read())["files"][path.name]["sha256"] == side["files"][path.name]["sha256"]
+
+    arrays = good_arrays(tiny_pointmaze)
+    arrays["qvel"][3, 0] = np.inf
+    write_npz(official / path.name, arrays)
+    with pytest.raises(fmt.DatasetError, match=rf"{official / path.name}: key 'qvel' has a non-finite value at row 3"):
+        prepare(proto, tmp_path / "run2" / path.name, official_dir=official, show_progress=False)
+    assert not (tmp_path / "run2" / path.name).exists()
+
+
+def test_without_official_files_it_generates(tiny_pointmaze, tmp_path):
+    from cgcivl.data.generate import prepare
+
+    _, proto = tiny_pointmaze
+    side = prepare(proto, tmp_path / "gen.npz", official_dir=tmp_path / "empty", show_progress=False)
+    assert side["source"] == "generated"

@@ -16,6 +16,7 @@ from cgcivl import io
 REQUIRED = {"observations": np.float32, "actions": np.float32, "terminals": np.bool_,
             "qpos": np.float32, "qvel": np.float32}
 OPTIONAL = {"button_states": np.int64}
+FLOAT_KEYS = ("observations", "actions", "qpos", "qvel")
 
 
 class DatasetError(ValueError):
@@ -51,9 +52,15 @@ def validate_arrays(arrays, source: str, num_episodes: int | None = None,
     missing = sorted(set(REQUIRED) - set(arrays))
     if missing:
         fail(f"missing keys {missing}; an OGBench dataset has {sorted(REQUIRED)}")
-    for key, dtype in {**REQUIRED, **OPTIONAL}.items():
-        if key in arrays and arrays[key].dtype != dtype:
-            fail(f"key '{key}' has dtype {arrays[key].dtype}, expected {np.dtype(dtype)}")
+    # Files this project writes have exactly REQUIRED's dtypes; OGBench's own files are read with OGBench's
+    # loader, which casts, so any float for the float keys and 0/1 terminals are accepted.
+    for key in FLOAT_KEYS:
+        if arrays[key].dtype.kind != "f":
+            fail(f"key '{key}' has dtype {arrays[key].dtype}, expected a float type (float32)")
+    if arrays["terminals"].dtype != np.bool_ and not np.isin(arrays["terminals"], (0, 1)).all():
+        fail(f"key 'terminals' has values other than 0/1 (dtype {arrays['terminals'].dtype}, expected bool)")
+    if "button_states" in arrays and arrays["button_states"].dtype.kind not in "iu":
+        fail(f"key 'button_states' has dtype {arrays['button_states'].dtype}, expected int64")
     n = len(arrays["observations"])
     if n == 0:
         fail("no transitions")
@@ -64,7 +71,7 @@ def validate_arrays(arrays, source: str, num_episodes: int | None = None,
         if not np.isfinite(arrays[key]).all():
             bad = int(np.argwhere(~np.isfinite(arrays[key]))[0][0])
             fail(f"key '{key}' has a non-finite value at row {bad}")
-    terminals = arrays["terminals"]
+    terminals = arrays["terminals"].astype(bool)
     if not terminals[-1]:
         fail("the last episode has no terminal (truncated file?)")
     ends = np.flatnonzero(terminals)
@@ -91,6 +98,14 @@ def validate_file(path, **expect) -> None:
     except Exception as err:  # a truncated zip raises many kinds of errors
         raise DatasetError(f"{path}: cannot be read as .npz ({err})") from err
     validate_arrays(arrays, source=str(path), **expect)
+
+
+def expectations(protocol: dict, env=None, split: str = "train") -> dict:
+    """What `validate_file` checks a file of `protocol` against (episode count and cap; the env's spaces)."""
+    expect = {"num_episodes": protocol[f"num_{split}_episodes"], "max_episode_steps": protocol["max_episode_steps"]}
+    if env is not None:
+        expect.update(ob_dim=env.observation_space.shape[0], act_dim=env.action_space.shape[0])
+    return expect
 
 
 def val_path(path) -> Path:

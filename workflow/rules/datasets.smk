@@ -9,6 +9,7 @@ rule dataset:
     params:
         protocol=lambda w: C.dataset_protocol(config, w.dataset),
         progress=config["run"]["progress"],
+        official_dir=config["data"]["official_dir"],
     threads: 1
     resources:
         mem_mb=4000,

@@ -31,6 +31,15 @@ properties:
         - pointmaze-medium-stitch-v0
         - pointmaze-large-stitch-v0
         - pointmaze-giant-stitch-v0
+        - cube-single-play-v0
+        - cube-double-play-v0
+        - cube-triple-play-v0
+        - cube-quadruple-play-v0
+        - scene-play-v0
+        - puzzle-3x3-play-v0
+        - puzzle-4x4-play-v0
+        - puzzle-4x5-play-v0
+        - puzzle-4x6-play-v0
   variants:
     description: "`default` is the paper's main setting; ablations name theirs"
     type: array
@@ -62,6 +71,12 @@ properties:
         description: seed of dataset collection (one dataset per config, shared by all training seeds)
         type: integer
         minimum: 0
+      official_dir:
+        description: >
+          a directory of OGBench's own <dataset>.npz and <dataset>-val.npz (downloaded elsewhere); datasets
+          found there are validated and used as they are (episode_scale does not apply), others generated
+        type: [string, "null"]
+        default: null
   run:
     type: object
     additionalProperties: false

@@ -1,4 +1,5 @@
-# rule dataset: collect one dataset by its protocol (logic in cgcivl.data.generate).
-from cgcivl.data.generate import generate
+# rule dataset: OGBench's official files if configured and present, else generated (logic in cgcivl.data.generate).
+from cgcivl.data.generate import prepare
 
-generate(snakemake.params.protocol, snakemake.output.train, show_progress=snakemake.params.progress)
+prepare(snakemake.params.protocol, snakemake.output.train, snakemake.params.official_dir,
+        show_progress=snakemake.params.progress)
