@@ -2,7 +2,7 @@
 
     python -m cgcivl.bench                  # a table
     python -m cgcivl.bench --json           # one JSON record per measurement
-    python -m cgcivl.bench --only iqe       # one group: matmul, iqe, agents, cgcivl (where its step goes)
+    python -m cgcivl.bench --only iqe       # one group: matmul, iqe, agents, cgcivl (where its step goes), generation
 
 Every number is measured in this run on this machine. Agent throughput is gradient steps per second of
 the compiled training chunk (sampling on device included), after compilation, on a synthetic dataset with
@@ -121,6 +121,30 @@ def bench_cgcivl_breakdown(size: str = "paper") -> list[dict]:
              "value": timeit(jax.jit(fn), state, batch, key) * 1e3, "unit": "ms"} for name, fn in parts.items()]
 
 
+def bench_generation(workers: int = 2) -> list[dict]:
+    """Dataset collection steps/s per family: one env at a time in one process, and over `workers`
+    processes (independently seeded chunks of one episode here)."""
+    from cgcivl.data import generate as G
+
+    cases = {"point": ("pointmaze-medium-navigate-v0", 4, 1001), "cube": ("cube-double-play-v0", 4, 250),
+             "scene": ("scene-play-v0", 4, 250), "puzzle": ("puzzle-3x3-play-v0", 4, 250)}
+    old, G.CHUNK_EPISODES = G.CHUNK_EPISODES, 1
+    records = []
+    try:
+        for family, (dataset, episodes, cap) in cases.items():
+            proto = {**C.dataset_protocols()[dataset], "dataset": dataset, "max_episode_steps": cap, "seed": 0}
+            for w in (1, workers):
+                start = time.perf_counter()
+                eps = G.collect(proto, episodes, workers=w)
+                steps = sum(len(e["observations"]) for e in eps)
+                records.append({"name": f"generation_steps_per_s_{w}proc", "method": family,
+                                "size": f"{dataset}, {episodes} episodes of {cap}",
+                                "value": steps / (time.perf_counter() - start), "unit": "steps/s"})
+    finally:
+        G.CHUNK_EPISODES = old
+    return records
+
+
 def bench_agents(sizes) -> list[dict]:
     from cgcivl.agents import AGENTS
 
@@ -132,16 +156,17 @@ def bench_agents(sizes) -> list[dict]:
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument("--json", action="store_true", help="one JSON record per measurement")
-    parser.add_argument("--only", choices=["matmul", "iqe", "agents", "cgcivl"], action="append")
+    parser.add_argument("--only", choices=["matmul", "iqe", "agents", "cgcivl", "generation"], action="append")
     parser.add_argument("--sizes", nargs="+", default=list(SIZES), choices=list(SIZES))
     args = parser.parse_args(argv)
-    groups = args.only or ["matmul", "iqe", "agents", "cgcivl"]
+    groups = args.only or ["matmul", "iqe", "agents", "cgcivl", "generation"]
     machine = {"backend": jax.default_backend(), "devices": [str(d) for d in jax.devices()],
                **io.provenance()["machine"], "versions": io.package_versions()}
     if not args.json:
         print(f"# {machine['backend']} {machine['devices']} {machine['platform']}, {machine['cpus']} CPUs")
     runners = {"matmul": bench_matmul, "iqe": bench_iqe, "agents": lambda: bench_agents(args.sizes),
-               "cgcivl": lambda: [r for size in args.sizes for r in bench_cgcivl_breakdown(size)]}
+               "cgcivl": lambda: [r for size in args.sizes for r in bench_cgcivl_breakdown(size)],
+               "generation": bench_generation}
     for group in groups:
         for rec in runners[group]():
             if args.json:

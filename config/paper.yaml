@@ -1,6 +1,7 @@
 # The paper's protocol: OGBench's full dataset sizes, the agents' published hyperparameters untouched,
 # 8 seeds, evaluation every 100k steps with 50 episodes per task, the mean of the last three
-# evaluations as a run's number. Meant for a GPU cluster (workflow/profiles/slurm).
+# evaluations as a run's number. Meant for a GPU cluster (workflow/profiles/slurm). Ant and humanoid
+# mazes join once their experts exist (issue 5).
 name: paper
 methods: [gcbc, gcivl, gciql, qrl, crl, hiql, cgcivl]
 datasets:
@@ -10,6 +11,15 @@ datasets:
   - pointmaze-medium-stitch-v0
   - pointmaze-large-stitch-v0
   - pointmaze-giant-stitch-v0
+  - cube-single-play-v0
+  - cube-double-play-v0
+  - cube-triple-play-v0
+  - cube-quadruple-play-v0
+  - scene-play-v0
+  - puzzle-3x3-play-v0
+  - puzzle-4x4-play-v0
+  - puzzle-4x5-play-v0
+  - puzzle-4x6-play-v0
 variants: [default]
 seeds: [0, 1, 2, 3, 4, 5, 6, 7]
 data:

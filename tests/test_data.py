@@ -190,3 +190,22 @@ def test_without_official_files_it_generates(tiny_pointmaze, tmp_path):
     _, proto = tiny_pointmaze
     side = prepare(proto, tmp_path / "gen.npz", official_dir=tmp_path / "empty", show_progress=False)
     assert side["source"] == "generated"
+
+
+def test_workers_do_not_change_the_data(tiny_pointmaze, tmp_path):
+    from cgcivl.data import generate as G
+
+    _, proto = tiny_pointmaze
+    proto = {**proto, "num_train_episodes": 3, "num_val_episodes": 1, "max_episode_steps": 30}
+    old = G.CHUNK_EPISODES
+    G.CHUNK_EPISODES = 2  # several chunks from 4 episodes
+    try:
+        one = G.collect(proto, 4, workers=1)
+        two = G.collect(proto, 4, workers=2)
+    finally:
+        G.CHUNK_EPISODES = old
+    assert len(one) == len(two) == 4
+    for a, b in zip(one, two):
+        np.testing.assert_array_equal(np.asarray(a["observations"]), np.asarray(b["observations"]))
+        np.testing.assert_array_equal(np.asarray(a["actions"]), np.asarray(b["actions"]))
+    assert not np.array_equal(np.asarray(one[0]["observations"]), np.asarray(one[2]["observations"]))

@@ -3,6 +3,9 @@ configured directory when it holds them (validated, used as they are), else gene
 protocol. Every file is validated against the protocol and the env's spaces before it is used."""
 from __future__ import annotations
 
+import contextlib
+import math
+import multiprocessing
 import shutil
 import time
 from pathlib import Path
@@ -15,36 +18,63 @@ from cgcivl.data import format as fmt
 from cgcivl.data import locomaze, manipspace
 
 GENERATORS = {"locomaze": locomaze.collect, "manipspace": manipspace.collect}
+# Episodes are collected in chunks, each seeded on its own from the dataset seed, so the data do not depend
+# on how many worker processes collect them.
+CHUNK_EPISODES = 25
 
 
-def generate(protocol: dict, train_path, show_progress: bool = True) -> dict:
-    """Collect `num_train_episodes` + `num_val_episodes` episodes in one seeded stream (as OGBench does),
-    write `train_path`, its `-val.npz` sibling and `<train_path>.json`; return the sidecar."""
+def _collect_chunk(task):
+    protocol, num_episodes, seed = task
+    np.random.seed(seed)
+    return GENERATORS[protocol["generator"]](protocol, num_episodes)
+
+
+def collect(protocol: dict, num_episodes: int, workers: int = 1, progress=None) -> list[dict]:
+    """`num_episodes` episodes of `protocol` in seeded chunks, over `workers` processes."""
+    chunks = math.ceil(num_episodes / CHUNK_EPISODES)
+    seeds = np.random.SeedSequence(protocol["seed"]).generate_state(chunks)
+    tasks = [(protocol, min(CHUNK_EPISODES, num_episodes - i * CHUNK_EPISODES), int(seeds[i])) for i in range(chunks)]
+    episodes = []
+    with contextlib.ExitStack() as stack:
+        if workers > 1 and chunks > 1:
+            pool = stack.enter_context(multiprocessing.get_context("spawn").Pool(min(workers, chunks)))
+            results = pool.imap(_collect_chunk, tasks)  # in order: the data do not depend on scheduling
+        else:
+            results = map(_collect_chunk, tasks)
+        for chunk in results:
+            episodes += chunk
+            if progress is not None:
+                progress(sum(len(e["observations"]) for e in chunk))
+    return episodes
+
+
+def generate(protocol: dict, train_path, show_progress: bool = True, workers: int = 1) -> dict:
+    """Collect `num_train_episodes` + `num_val_episodes` episodes (the first for training, the rest for
+    validation), write `train_path`, its `-val.npz` sibling and `<train_path>.json`; return the sidecar."""
     family = protocol["generator"]
     if family not in GENERATORS:
         raise ValueError(f"{protocol['dataset']}: generator {family!r} not available; have {sorted(GENERATORS)}")
     train_path = Path(train_path)
     n_train, n_val = protocol["num_train_episodes"], protocol["num_val_episodes"]
-    np.random.seed(protocol["seed"])
     start = time.perf_counter()
     total = (n_train + n_val) * protocol["max_episode_steps"]
     with tqdm(total=total, desc=f"collect {protocol['dataset']}", unit="step", disable=not show_progress,
               mininterval=2.0) as bar:
-        episodes = GENERATORS[family](protocol, n_train + n_val, progress=bar.update)
+        episodes = collect(protocol, n_train + n_val, workers, progress=bar.update)
     wall = time.perf_counter() - start
-    splits = {train_path: episodes[:n_train], fmt.val_path(train_path): episodes[n_train:]}
     env = eval_env(protocol["dataset"])
-    for split, (path, eps) in zip(("train", "val"), splits.items()):
-        fmt.validate_arrays(fmt.to_arrays(eps), str(path), **fmt.expectations(protocol, env, split))
+    splits = {"train": (train_path, fmt.to_arrays(episodes[:n_train]), n_train),
+              "val": (fmt.val_path(train_path), fmt.to_arrays(episodes[n_train:]), n_val)}
+    for split, (path, arrays, _) in splits.items():  # both checked before either is written
+        fmt.validate_arrays(arrays, str(path), **fmt.expectations(protocol, env, split))
     files = {}
-    for path, eps in splits.items():
-        arrays = fmt.to_arrays(eps)
+    for path, arrays, n_episodes in splits.values():
         fmt.save(path, arrays)  # atomic: a killed job leaves no file
-        files[path.name] = {"episodes": len(eps), "transitions": int(len(arrays["observations"])),
+        files[path.name] = {"episodes": n_episodes, "transitions": int(len(arrays["observations"])),
                             "sha256": io.sha256(path)}
     steps = sum(f["transitions"] for f in files.values())
     sidecar = {"protocol": protocol, "source": "generated", "files": files, "wall_time_s": wall,
-               "steps_per_s": steps / wall, "created": io.utc_now(), **io.provenance()}
+               "steps_per_s": steps / wall, "workers": workers, "created": io.utc_now(), **io.provenance()}
     io.save_json(str(train_path) + ".json", sidecar)
     return sidecar
 
@@ -81,8 +111,8 @@ def use_official(protocol: dict, files: tuple[Path, Path], train_path) -> dict:
     return sidecar
 
 
-def prepare(protocol: dict, train_path, official_dir=None, show_progress: bool = True) -> dict:
+def prepare(protocol: dict, train_path, official_dir=None, show_progress: bool = True, workers: int = 1) -> dict:
     files = official_files(official_dir, protocol["dataset"])
     if files is not None:
         return use_official(protocol, files, train_path)
-    return generate(protocol, train_path, show_progress)
+    return generate(protocol, train_path, show_progress, workers)

@@ -10,7 +10,7 @@ rule dataset:
         protocol=lambda w: C.dataset_protocol(config, w.dataset),
         progress=config["run"]["progress"],
         official_dir=config["data"]["official_dir"],
-    threads: 1
+    threads: config["run"]["dataset_threads"]
     resources:
         mem_mb=4000,
         runtime=120,

@@ -95,6 +95,11 @@ properties:
         type: integer
         minimum: 1
         default: 1
+      dataset_threads:
+        description: worker processes per dataset job (collection runs in independently seeded chunks)
+        type: integer
+        minimum: 1
+        default: 2
       progress:
         description: show a progress bar with steps/s on stderr
         type: boolean
