@@ -116,7 +116,7 @@ def train_cell(cell: Cell, hp: dict, dataset_path, out_dir, config_hash: str = "
     io.save_bytes(out_dir / "params.msgpack", flax.serialization.to_bytes(jax.device_get(state.params)))
     io.save_parquet(out_dir / "train.parquet", train_frame, meta)
     io.save_parquet(out_dir / "eval.parquet", eval_frame, meta)
-    run = {**meta, "dataset_path": str(dataset_path),
+    run = {**meta, "dataset_path": str(Path(dataset_path).resolve()),
            "final_success": final_success(eval_frame, hp["final_evals"]),
            "wall_time_s": time.perf_counter() - start, "compile_time_s": compile_time, "train_time_s": train_time, "eval_time_s": eval_time,
            "train_steps_per_s": hp["train_steps"] / train_time, "finished": io.utc_now()}

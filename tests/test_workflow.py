@@ -79,7 +79,7 @@ def test_smoke_workflow_end_to_end(workdir):
     # The Section 3 analysis runs on a finished run.
     cg = workdir / "results" / "smoke" / "runs" / "cgcivl" / "pointmaze-medium-stitch-v0" / "default" / "seed0"
     out = subprocess.run([sys.executable, "-m", "cgcivl.analysis.pairs", "--run", str(cg), "--sources", "20",
-                          "--out", str(workdir / "sec3.csv")], capture_output=True, text=True)
+                          "--out", str(workdir / "sec3.csv")], capture_output=True, text=True, cwd=REPO)
     assert out.returncode == 0, out.stderr
     summary = pd.read_csv(workdir / "sec3.csv")
     assert set(summary.value) == {"V_theta_v", "V_theta_d"} and "unconnected" in set(summary.pair_class)
