@@ -2,5 +2,8 @@
 # thread of the rule (logic in cgcivl.data.generate).
 from cgcivl.data.generate import prepare
 
-prepare(snakemake.params.protocol, snakemake.output.train, snakemake.params.official_dir,
-        show_progress=snakemake.params.progress, workers=snakemake.threads)
+# The guard matters: collection workers are spawned processes, which re-import this script as their main
+# module; without it each would start collecting (and spawning) again.
+if __name__ == "__main__":
+    prepare(snakemake.params.protocol, snakemake.output.train, snakemake.params.official_dir,  # noqa: F821
+            show_progress=snakemake.params.progress, workers=snakemake.threads)  # noqa: F821
