@@ -25,7 +25,8 @@ def workdir(tmp_path_factory):
 
 
 def snakemake(workdir, *args, check=True):
-    proc = subprocess.run([*SNAKEMAKE, *args], cwd=workdir, capture_output=True, text=True)
+    # A bound, so that a hung job (e.g. workers that never start) fails the test instead of blocking CI.
+    proc = subprocess.run([*SNAKEMAKE, *args], cwd=workdir, capture_output=True, text=True, timeout=1200)
     if check and proc.returncode != 0:
         raise AssertionError(f"snakemake {' '.join(args)} failed:\n{proc.stdout[-3000:]}\n{proc.stderr[-5000:]}")
     return proc
