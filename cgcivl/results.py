@@ -6,8 +6,6 @@ commit) is in the file's schema metadata. See results/README.md.
 """
 from __future__ import annotations
 
-from pathlib import Path
-
 import pandas as pd
 
 
@@ -34,7 +32,3 @@ def final_successes(evals: pd.DataFrame, final_evals: int) -> pd.DataFrame:
     rows = [{**dict(zip(keys, k)), "success": 100.0 * final_success(g, final_evals)}
             for k, g in evals.groupby(keys, sort=True)]
     return pd.DataFrame(rows, columns=keys + ["success"])
-
-
-def run_paths(root: str | Path) -> list[Path]:
-    return sorted(Path(root).glob("runs/*/*/*/seed*/eval.parquet"))

@@ -117,8 +117,9 @@ class CGCIVL:
         return self.v_theta_v(params["value"], observations, goals).mean(0)
 
     # --- losses ---------------------------------------------------------------------------------------
-    def value_loss(self, value_params, target_value_params, dist_params, batch):
-        """Eq. (13) for theta_v; with `noqd`, Eq. (11) plus eta * E[phi(V_v(s, g'))] (Eq. 10 unconstrained)."""
+    def value_loss(self, value_params, target_value_params, dist_params, batch, v_d_rand=None):
+        """Eq. (13) for theta_v; with `noqd`, Eq. (11) plus eta * E[phi(V_v(s, g'))] (Eq. 10 unconstrained).
+        `v_d_rand`: V_theta_d(s, g') if the caller already has it (the theta_d loss computes it too)."""
         hp, obs = self.hp, batch["observations"]
         next_v_t = self.v_theta_v(target_value_params, batch["next_observations"], batch["value_goals"])
         v_t = self.v_theta_v(target_value_params, obs, batch["value_goals"])
@@ -126,7 +127,9 @@ class CGCIVL:
         td = expectile_td_loss(v, v_t, next_v_t, batch["rewards"], batch["masks"], hp["discount"], hp["expectile"])
         v_rand = self.v_theta_v(value_params, obs, batch["random_goals"])  # [2, B]
         if self.qd:
-            v_d_rand = jax.lax.stop_gradient(self.v_theta_d(dist_params, obs, batch["random_goals"]))
+            if v_d_rand is None:
+                v_d_rand = self.v_theta_d(dist_params, obs, batch["random_goals"])
+            v_d_rand = jax.lax.stop_gradient(v_d_rand)
             extra = hp["rho"] * ((v_rand - v_d_rand) ** 2).mean(1).sum()
             name = "align_loss"
         else:
@@ -144,7 +147,7 @@ class CGCIVL:
         v_d_rand = self.v_theta_d(dist_params, obs, batch["random_goals"])
         penalty = hp["eta"] * self.phi(v_d_rand).mean()
         return distill + penalty, {"distill_loss": distill, "penalty_loss": penalty, "distill_masked": masked,
-                                   "vd_mean": v_d.mean(), "vd_random_goal": v_d_rand.mean()}
+                                   "vd_mean": v_d.mean(), "vd_random_goal": v_d_rand.mean(), "vd_random": v_d_rand}
 
     def actor_loss(self, params, frozen, batch):
         """Eq. (14) + (15), or the flat AWR of `nohf`, with advantages from the frozen `policy_value`."""
@@ -155,11 +158,12 @@ class CGCIVL:
 
     def total_loss(self, params, target_params, batch, rng):
         frozen = jax.lax.stop_gradient(params)
-        dist_params = frozen.get("dist")
-        loss, info = self.value_loss(params["value"], target_params["value"], dist_params, batch)
-        if self.qd:
-            d_loss, d_info = self.dist_loss(params["dist"], frozen["value"], batch)
-            loss, info = loss + d_loss, {**info, **d_info}
+        loss, info, v_d_rand = 0.0, {}, None
+        if self.qd:  # theta_d first: its V_theta_d(s, g') also serves Eq. 13's alignment (no second forward)
+            loss, info = self.dist_loss(params["dist"], frozen["value"], batch)
+            v_d_rand = info.pop("vd_random")
+        v_loss, v_info = self.value_loss(params["value"], target_params["value"], frozen.get("dist"), batch, v_d_rand)
+        loss, info = loss + v_loss, {**info, **v_info}
         a_loss, a_info = self.actor_loss(params, frozen, batch)
         return loss + a_loss, {**info, **a_info}
 
