@@ -36,6 +36,7 @@ wildcard_constraints:
     method="[a-z]+",
     variant="[A-Za-z0-9_.]+",
     seed=r"\d+",
+    kind="ant|humanoid",
 
 
 rule all:
@@ -43,6 +44,7 @@ rule all:
         expand(f"{FIGS}/table1.{{ext}}", ext=["md", "csv", "tex"]),
 
 
+include: "workflow/rules/experts.smk"
 include: "workflow/rules/datasets.smk"
 include: "workflow/rules/train.smk"
 include: "workflow/rules/report.smk"

@@ -81,6 +81,10 @@ def dataset_protocols() -> dict:
     return _load_yaml(CONFIG_DIR / "datasets.yaml")
 
 
+def expert_defaults() -> dict:
+    return _load_yaml(CONFIG_DIR / "experts.yaml")
+
+
 def schema() -> dict:
     return _load_yaml(SCHEMA_PATH)
 
@@ -143,6 +147,13 @@ def check_semantics(cfg: dict) -> None:
                 raise ConfigError(
                     f"overrides.{method}.{key}: not a hyperparameter of {method}; allowed: {allowed}"
                 )
+    for kind in needed_experts(cfg):
+        from cgcivl.data import sac
+
+        try:
+            sac.check_hp(expert_hp(cfg, kind))
+        except ValueError as err:
+            raise ConfigError(f"experts.{kind}: {err}") from None
     for variant in cfg["variants"]:
         applies = parse_variant(variant)[0]
         if not applies & set(cfg["methods"]):
@@ -252,8 +263,9 @@ def apply_goal_alphas(hp: dict) -> None:
             hp[f"{prefix}_p_randomgoal"] = round((1.0 - c) * (1.0 - alpha), 12)
 
 
-def dataset_protocol(cfg: dict, dataset: str) -> dict:
-    """The collection protocol of `dataset` at this config's scale."""
+def dataset_protocol(cfg: dict, dataset: str, results_dir: str | None = None) -> dict:
+    """The collection protocol of `dataset` at this config's scale; ant and humanoid mazes name their
+    expert's directory under `results_dir` (results/<name> by default)."""
     proto = dict(dataset_protocols()[dataset])
     scale = cfg["data"]["episode_scale"]
     full = proto["num_train_episodes"]
@@ -264,7 +276,31 @@ def dataset_protocol(cfg: dict, dataset: str) -> dict:
     proto["num_val_episodes"] = max(1, proto["num_train_episodes"] // 10)
     proto["seed"] = cfg["data"]["seed"]
     proto["dataset"] = dataset
+    kind = expert_kind(dataset)
+    if kind is not None:
+        proto["expert_dir"] = f"{results_dir or 'results/' + cfg['name']}/experts/{kind}"
     return proto
+
+
+def expert_kind(dataset: str) -> str | None:
+    """'ant' or 'humanoid' for the mazes collected with a low-level expert, else None."""
+    for kind in ("ant", "humanoid"):
+        if dataset.startswith(f"{kind}maze-"):
+            return kind
+    return None
+
+
+def needed_experts(cfg: dict) -> list[str]:
+    return sorted({k for k in map(expert_kind, cfg["datasets"]) if k is not None})
+
+
+def expert_hp(cfg: dict, kind: str) -> dict:
+    """config/experts.yaml[kind] with this config's `experts.<kind>` overrides (the gate merged key by key)."""
+    hp = expert_defaults()[kind]
+    over = copy.deepcopy(cfg.get("experts", {}).get(kind, {}))
+    hp["gate"].update(over.pop("gate", {}))
+    hp.update(over)
+    return hp
 
 
 def digest(obj) -> str:

@@ -1,7 +1,8 @@
 # The paper's protocol: OGBench's full dataset sizes, the agents' published hyperparameters untouched,
 # 8 seeds, evaluation every 100k steps with 50 episodes per task, the mean of the last three
-# evaluations as a run's number. Meant for a GPU cluster (workflow/profiles/slurm). Ant and humanoid
-# mazes join once their experts exist (issue 5).
+# evaluations as a run's number. Meant for a GPU cluster (workflow/profiles/slurm). The ant and humanoid
+# mazes are collected with SAC experts trained by the pipeline (rule expert, OGBench's settings,
+# config/experts.yaml): the humanoid's 40M steps are days of GPU time (README).
 name: paper
 methods: [gcbc, gcivl, gciql, qrl, crl, hiql, cgcivl]
 datasets:
@@ -11,6 +12,18 @@ datasets:
   - pointmaze-medium-stitch-v0
   - pointmaze-large-stitch-v0
   - pointmaze-giant-stitch-v0
+  - antmaze-medium-navigate-v0
+  - antmaze-large-navigate-v0
+  - antmaze-giant-navigate-v0
+  - antmaze-medium-stitch-v0
+  - antmaze-large-stitch-v0
+  - antmaze-giant-stitch-v0
+  - humanoidmaze-medium-navigate-v0
+  - humanoidmaze-large-navigate-v0
+  - humanoidmaze-giant-navigate-v0
+  - humanoidmaze-medium-stitch-v0
+  - humanoidmaze-large-stitch-v0
+  - humanoidmaze-giant-stitch-v0
   - cube-single-play-v0
   - cube-double-play-v0
   - cube-triple-play-v0

@@ -93,3 +93,27 @@ def test_smoke_workflow_end_to_end(workdir):
     rerun = json.loads((run_dir / "run.json").read_text())
     assert (rerun["finished"], rerun["wall_time_s"]) != finished  # it did train again
     assert ((run_dir / "eval.parquet").read_bytes(), (run_dir / "train.parquet").read_bytes()) == first
+
+
+def test_expert_gate_decides_whether_an_ant_maze_is_collected(workdir):
+    cfg = yaml.safe_load((REPO / "config" / "smoke.yaml").read_text())
+    cfg.update(name="antchain", datasets=["antmaze-medium-stitch-v0"], methods=["gcbc"], variants=["default"])
+    cfg["data"]["episode_scale"] = 0.0004  # 2 training episodes of 201 steps
+    tiny = {"train_steps": 100, "seed_steps": 50, "log_interval": 50, "actor_hidden_dims": [16, 16],
+            "critic_hidden_dims": [16, 16], "gate": {"directions": 2, "steps": 20}}
+    data = "results/antchain/datasets/antmaze-medium-stitch-v0.npz"
+
+    cfg["experts"] = {"ant": tiny}  # the real threshold: an untrained expert cannot pass it
+    (workdir / "antchain.yaml").write_text(yaml.safe_dump(cfg))
+    proc = snakemake(workdir, "--cores", "2", "--configfile", "antchain.yaml", "--", data, check=False)
+    assert proc.returncode != 0
+    assert "fails the direction gate" in proc.stdout + proc.stderr
+    expert = workdir / "results" / "antchain" / "experts" / "ant"
+    assert (expert / "params.msgpack").exists() and (expert / "curve.parquet").exists()
+    assert not (expert / "gate.json").exists() and not (workdir / data).exists()
+
+    cfg["experts"]["ant"]["gate"]["min_speed"] = -100.0  # a gate any policy passes: collection goes on
+    (workdir / "antchain.yaml").write_text(yaml.safe_dump(cfg))
+    snakemake(workdir, "--cores", "2", "--configfile", "antchain.yaml", "--", data)
+    sidecar = json.loads((workdir / (data + ".json")).read_text())
+    assert sidecar["expert"]["kind"] == "ant" and sidecar["expert"]["gate"]["passed"]

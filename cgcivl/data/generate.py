@@ -4,6 +4,7 @@ protocol. Every file is validated against the protocol and the env's spaces befo
 from __future__ import annotations
 
 import contextlib
+import json
 import math
 import multiprocessing
 import shutil
@@ -75,8 +76,20 @@ def generate(protocol: dict, train_path, show_progress: bool = True, workers: in
     steps = sum(f["transitions"] for f in files.values())
     sidecar = {"protocol": protocol, "source": "generated", "files": files, "wall_time_s": wall,
                "steps_per_s": steps / wall, "workers": workers, "created": io.utc_now(), **io.provenance()}
+    if protocol.get("expert_dir"):
+        sidecar["expert"] = expert_provenance(protocol["expert_dir"])
     io.save_json(str(train_path) + ".json", sidecar)
     return sidecar
+
+
+def expert_provenance(expert_dir) -> dict:
+    """What a maze's data were collected with: the expert's record, sha256 and its gate (when it ran)."""
+    expert_dir = Path(expert_dir)
+    record = json.loads((expert_dir / "expert.json").read_text())
+    gate = expert_dir / "gate.json"
+    return {"dir": str(expert_dir), "kind": record["kind"], "train_steps": record["hyperparameters"]["train_steps"],
+            "git_commit": record.get("git_commit"), "params_sha256": io.sha256(expert_dir / "params.msgpack"),
+            "gate": json.loads(gate.read_text()) if gate.exists() else None}
 
 
 def eval_env(dataset: str):

@@ -3,8 +3,9 @@
 Each episode starts in a uniformly random empty cell. 'navigate' draws its goal from the non-hallway
 cells and a new one each time the goal is reached; 'stitch' draws one goal at BFS distance exactly 4
 cells from the start (the start itself if there is none) and keeps it. Each step commands the unit
-vector from the agent's xy to the env's oracle subgoal; for the point maze that vector is the action.
-Gaussian noise of std `action_noise` is added and the action clipped to [-1, 1].
+vector from the agent's xy to the env's oracle subgoal. For the point maze that vector is the action; the
+ant and humanoid take the deterministic action of a low-level SAC expert (cgcivl.data.sac) given their
+proprioceptive state without xy followed by the direction, as OGBench's collection does. Gaussian noise of std `action_noise` is added and the action clipped to [-1, 1].
 """
 from __future__ import annotations
 
@@ -84,7 +85,10 @@ def collect_episode(env, dataset_type: str, action_noise: float, low_level_polic
     done = False
     while not done:
         direction = oracle_direction(env)
-        action = direction if low_level_policy is None else low_level_policy(ob, direction)
+        if low_level_policy is None:
+            action = direction
+        else:
+            action = low_level_policy(np.concatenate([u.get_ob(ob_type="states")[2:], direction]))
         action = np.clip(action + np.random.normal(0.0, action_noise, size=action.shape), -1.0, 1.0)
         next_ob, _, terminated, truncated, info = env.step(action)
         done = terminated or truncated
@@ -98,13 +102,30 @@ def collect_episode(env, dataset_type: str, action_noise: float, low_level_polic
     return steps
 
 
+def needs_expert(env_name: str) -> str | None:
+    """The expert kind ('ant', 'humanoid') a maze's agent needs, None for the point maze."""
+    for kind in ("ant", "humanoid"):
+        if env_name.startswith(f"{kind}maze"):
+            return kind
+    return None
+
+
 def collect(protocol: dict, num_episodes: int, low_level_policy=None, progress=None) -> list[dict]:
     """`num_episodes` episodes under `protocol`; the global NumPy RNG must be seeded by the caller
-    (OGBench's maze envs draw their start and goal noise from it)."""
+    (OGBench's maze envs draw their start and goal noise from it). Ant and humanoid mazes load their
+    expert from `protocol['expert_dir']` unless a `low_level_policy` is given."""
     if protocol["generator"] != "locomaze":
         raise ValueError(f"generator {protocol['generator']!r} is not a locomaze protocol")
-    if not protocol["env_name"].startswith("pointmaze") and low_level_policy is None:
-        raise ValueError(f"{protocol['env_name']}: ant and humanoid mazes need a low-level expert policy")
+    kind = needs_expert(protocol["env_name"])
+    if kind is not None and low_level_policy is None:
+        if not protocol.get("expert_dir"):
+            raise ValueError(f"{protocol['env_name']}: {kind} mazes need a low-level expert (expert_dir)")
+        from cgcivl.data import sac
+
+        low_level_policy = sac.load_policy(protocol["expert_dir"])
+        if low_level_policy.record["kind"] != kind:
+            raise ValueError(f"{protocol['env_name']}: expert {protocol['expert_dir']} is a "
+                             f"{low_level_policy.record['kind']} expert, not {kind}")
     env = make_collection_env(protocol["env_name"], protocol["max_episode_steps"])
     env.reset(seed=int(np.random.randint(2**31)))
     env.action_space.seed(int(np.random.randint(2**31)))

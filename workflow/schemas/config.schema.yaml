@@ -31,6 +31,18 @@ properties:
         - pointmaze-medium-stitch-v0
         - pointmaze-large-stitch-v0
         - pointmaze-giant-stitch-v0
+        - antmaze-medium-navigate-v0
+        - antmaze-large-navigate-v0
+        - antmaze-giant-navigate-v0
+        - antmaze-medium-stitch-v0
+        - antmaze-large-stitch-v0
+        - antmaze-giant-stitch-v0
+        - humanoidmaze-medium-navigate-v0
+        - humanoidmaze-large-navigate-v0
+        - humanoidmaze-giant-navigate-v0
+        - humanoidmaze-medium-stitch-v0
+        - humanoidmaze-large-stitch-v0
+        - humanoidmaze-giant-stitch-v0
         - cube-single-play-v0
         - cube-double-play-v0
         - cube-triple-play-v0
@@ -137,7 +149,46 @@ properties:
       crl: {$ref: "#/$defs/hyperparameters"}
       hiql: {$ref: "#/$defs/hyperparameters"}
       cgcivl: {$ref: "#/$defs/hyperparameters"}
+  experts:
+    description: >
+      overrides of the low-level SAC experts' settings (config/experts.yaml) per kind, for the ant and
+      humanoid mazes; the paper scale uses OGBench's settings unchanged
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      ant: {$ref: "#/$defs/expert"}
+      humanoid: {$ref: "#/$defs/expert"}
 $defs:
+  expert:
+    type: object
+    additionalProperties: false
+    properties:
+      train_steps: {type: integer, minimum: 1}
+      seed_steps: {type: integer, minimum: 0}
+      update_every: {type: integer, minimum: 1}
+      lr: {type: number, exclusiveMinimum: 0}
+      batch_size: {type: integer, minimum: 1}
+      actor_hidden_dims: {$ref: "#/$defs/hidden_dims"}
+      critic_hidden_dims: {$ref: "#/$defs/hidden_dims"}
+      critic_layer_norm: {type: boolean}
+      q_aggregation: {enum: [min, mean]}
+      discount: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      tau: {type: number, exclusiveMinimum: 0, maximum: 1}
+      target_entropy_multiplier: {type: number}
+      backup_entropy: {type: boolean}
+      init_temperature: {type: number, exclusiveMinimum: 0}
+      buffer_size: {type: integer, minimum: 1}
+      env_steps_per_chunk: {type: integer, minimum: 1}
+      log_interval: {type: integer, minimum: 1}
+      seed: {type: integer, minimum: 0}
+      gate:
+        type: object
+        additionalProperties: false
+        properties:
+          directions: {type: integer, minimum: 1}
+          steps: {type: integer, minimum: 1}
+          min_speed: {type: number}
   hidden_dims:
     type: array
     minItems: 1

@@ -1,0 +1,44 @@
+# Low-level SAC experts for the ant and humanoid mazes (logic in cgcivl.data.sac). `expert` trains one in
+# OGBench's directional env and keeps its checkpoint and training curve; `expert_gate` checks that it walks
+# in the commanded direction, and only a passed gate lets a maze be collected with it.
+
+# Measured on a 2-core CPU (README): ant ~180 env steps/s, humanoid ~57 (update every 4, 1024x3 critic).
+EXPERT_CPU_STEPS_PER_S = {"ant": 180, "humanoid": 57}
+
+
+def expert_runtime_min(w):
+    hp = C.expert_hp(config, w.kind)
+    return max(30, int(1.5 * hp["train_steps"] / EXPERT_CPU_STEPS_PER_S[w.kind] / 60))
+
+
+rule expert:
+    output:
+        params=f"{RESULTS}/experts/{{kind}}/params.msgpack",
+        curve=f"{RESULTS}/experts/{{kind}}/curve.parquet",
+        record=f"{RESULTS}/experts/{{kind}}/expert.json",
+    params:
+        # Without the gate's settings: changing the check must not retrain the expert.
+        hp=lambda w: {k: v for k, v in C.expert_hp(config, w.kind).items() if k != "gate"},
+    threads: 1
+    resources:
+        mem_mb=8000,
+        runtime=expert_runtime_min,
+        gpu=0,
+    script:
+        "../scripts/expert.py"
+
+
+rule expert_gate:
+    input:
+        rules.expert.output,
+    output:
+        f"{RESULTS}/experts/{{kind}}/gate.json",
+    params:
+        gate=lambda w: C.expert_hp(config, w.kind)["gate"],
+        seed=lambda w: C.expert_hp(config, w.kind)["seed"] + 10_000,  # held out from training's seeds
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    script:
+        "../scripts/expert_gate.py"
