@@ -123,26 +123,45 @@ def bench_cgcivl_breakdown(size: str = "paper") -> list[dict]:
 
 def bench_generation(workers: int = 2) -> list[dict]:
     """Dataset collection steps/s per family: one env at a time in one process, and over `workers`
-    processes (independently seeded chunks of one episode here)."""
+    processes (independently seeded chunks of one episode here). Ant and humanoid mazes act through an
+    expert with the real actor size (untrained weights: the same cost per step)."""
+    import tempfile
+
     from cgcivl.data import generate as G
 
-    cases = {"point": ("pointmaze-medium-navigate-v0", 4, 1001), "cube": ("cube-double-play-v0", 4, 250),
+    cases = {"point": ("pointmaze-medium-navigate-v0", 4, 1001), "ant": ("antmaze-medium-navigate-v0", 4, 500),
+             "humanoid": ("humanoidmaze-medium-navigate-v0", 4, 500), "cube": ("cube-double-play-v0", 4, 250),
              "scene": ("scene-play-v0", 4, 250), "puzzle": ("puzzle-3x3-play-v0", 4, 250)}
     old, G.CHUNK_EPISODES = G.CHUNK_EPISODES, 1
     records = []
     try:
-        for family, (dataset, episodes, cap) in cases.items():
-            proto = {**C.dataset_protocols()[dataset], "dataset": dataset, "max_episode_steps": cap, "seed": 0}
-            for w in (1, workers):
-                start = time.perf_counter()
-                eps = G.collect(proto, episodes, workers=w)
-                steps = sum(len(e["observations"]) for e in eps)
-                records.append({"name": f"generation_steps_per_s_{w}proc", "method": family,
-                                "size": f"{dataset}, {episodes} episodes of {cap}",
-                                "value": steps / (time.perf_counter() - start), "unit": "steps/s"})
+        with tempfile.TemporaryDirectory() as experts:
+            for family, (dataset, episodes, cap) in cases.items():
+                proto = {**C.dataset_protocols()[dataset], "dataset": dataset, "max_episode_steps": cap, "seed": 0}
+                kind = C.expert_kind(dataset)
+                if kind is not None:
+                    proto["expert_dir"] = untrained_expert(kind, f"{experts}/{kind}")
+                for w in (1, workers):
+                    start = time.perf_counter()
+                    eps = G.collect(proto, episodes, workers=w)
+                    steps = sum(len(e["observations"]) for e in eps)
+                    records.append({"name": f"generation_steps_per_s_{w}proc", "method": family,
+                                    "size": f"{dataset}, {episodes} episodes of {cap}",
+                                    "value": steps / (time.perf_counter() - start), "unit": "steps/s"})
     finally:
         G.CHUNK_EPISODES = old
     return records
+
+
+def untrained_expert(kind: str, out_dir: str) -> str:
+    """An expert checkpoint with OGBench's network sizes and no learning (seed steps only)."""
+    from cgcivl.data import sac
+
+    hp = C.expert_hp({}, kind)
+    n = hp["env_steps_per_chunk"]
+    hp.update(train_steps=n, seed_steps=n, log_interval=n)
+    sac.train(kind, hp, 0, out_dir, log=lambda _: None)
+    return out_dir
 
 
 def bench_agents(sizes) -> list[dict]:

@@ -223,6 +223,8 @@ def train(kind: str, hp: dict, seed: int, out_dir, log=print) -> dict:
     chunk_len = hp["env_steps_per_chunk"]
     train_chunk = make_train_chunk(agent, chunk_len // hp["update_every"])
     explore = jax.jit(agent.explore)
+    store = jax.jit(buffer_insert, donate_argnums=0)  # in place: an eager insert would copy the buffer
+    provenance = io.provenance()  # of the code that trains, taken before training starts
     act_key = jax.random.PRNGKey(seed + 1)
 
     rows, returns, ep_return = [], [], 0.0
@@ -247,7 +249,7 @@ def train(kind: str, hp: dict, seed: int, out_dir, log=print) -> dict:
                 ep_return, (ob, _) = 0.0, env.reset()
         chunk = {k: np.asarray(v, np.float32) for k, v in chunk.items()}
         if chunk_start + chunk_len <= hp["seed_steps"]:
-            buffer = buffer_insert(buffer, chunk)  # seed data: stored, nothing learned yet
+            buffer = store(buffer, chunk)  # seed data: stored, nothing learned yet
         else:
             state, buffer, info = train_chunk(state, buffer, chunk)
             metrics = info
@@ -266,7 +268,7 @@ def train(kind: str, hp: dict, seed: int, out_dir, log=print) -> dict:
     wall = time.perf_counter() - start
     record = {"kind": kind, "seed": seed, "hyperparameters": hp, "ob_dim": ob_dim, "act_dim": act_dim,
               "wall_time_s": wall, "env_steps_per_s": hp["train_steps"] / wall, "created": io.utc_now(),
-              **io.provenance()}
+              **provenance}
     io.save_bytes(out_dir / "params.msgpack", serialization.to_bytes(state.params["actor"]))
     io.save_parquet(out_dir / "curve.parquet", pd.DataFrame(rows), {"expert": record})
     io.save_json(out_dir / "expert.json", record)
