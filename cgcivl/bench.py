@@ -2,7 +2,7 @@
 
     python -m cgcivl.bench                  # a table
     python -m cgcivl.bench --json           # one JSON record per measurement
-    python -m cgcivl.bench --only iqe       # one group: matmul, iqe, agents, cgcivl (where its step goes), generation
+    python -m cgcivl.bench --only iqe       # one group: matmul, iqe, agents, cgcivl (where its step goes), eval, generation
 
 Every number is measured in this run on this machine. Agent throughput is gradient steps per second of
 the compiled training chunk (sampling on device included), after compilation, on a synthetic dataset with
@@ -172,19 +172,52 @@ def bench_agents(sizes) -> list[dict]:
     return [bench_agent(m, size, data, steps[size]) for size in sizes for m in AGENTS]
 
 
+def bench_eval(episodes: int = 50, size: str = "paper") -> list[dict]:
+    """Evaluation episodes/s on pointmaze-medium-navigate task 1 with GCIVL's actor (untrained weights, the
+    given size): all episodes side by side vs one at a time, and whether both give the same outcomes."""
+    from cgcivl.agents import make_agent
+    from cgcivl.evaluate import Evaluator
+
+    hp = agent_hp("gcivl", size)
+    agent = make_agent("gcivl", hp, 2)
+    example = np.zeros((1, 2), np.float32)
+    params = agent.init(jax.random.PRNGKey(0), example, example).params
+    act = jax.jit(lambda obs, goals: agent.act(params, obs, goals, jax.random.PRNGKey(0), 0.0))
+    evaluator = Evaluator("pointmaze-medium-navigate-v0", episodes, [1])
+    records, outcomes = [], {}
+    for side_by_side in (True, False):
+        evaluator.run_task(act, 1, 0, 0, side_by_side)  # compile for this batch shape
+        start = time.perf_counter()
+        rows = evaluator.run_task(act, 1, 0, 0, side_by_side)
+        wall = time.perf_counter() - start
+        outcomes[side_by_side] = [(r["success"], r["episode_length"]) for r in rows]
+        mode = "side_by_side" if side_by_side else "one_at_a_time"
+        records.append({"name": f"eval_episodes_per_s_{mode}", "method": "gcivl",
+                        "size": f"{size}, {episodes} episodes of pointmaze-medium", "value": episodes / wall,
+                        "unit": "episodes/s"})
+    evaluator.close()
+    records.append({"name": "eval_speedup", "method": "gcivl", "size": f"{size}, {episodes} episodes",
+                    "value": records[0]["value"] / records[1]["value"], "unit": "x"})
+    records.append({"name": "eval_same_outcomes", "method": "gcivl", "size": f"{size}, {episodes} episodes",
+                    "value": float(outcomes[True] == outcomes[False]), "unit": "bool"})
+    return records
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument("--json", action="store_true", help="one JSON record per measurement")
-    parser.add_argument("--only", choices=["matmul", "iqe", "agents", "cgcivl", "generation"], action="append")
+    parser.add_argument("--only", choices=["matmul", "iqe", "agents", "cgcivl", "eval", "generation"],
+                        action="append")
     parser.add_argument("--sizes", nargs="+", default=list(SIZES), choices=list(SIZES))
     args = parser.parse_args(argv)
-    groups = args.only or ["matmul", "iqe", "agents", "cgcivl", "generation"]
+    groups = args.only or ["matmul", "iqe", "agents", "cgcivl", "eval", "generation"]
     machine = {"backend": jax.default_backend(), "devices": [str(d) for d in jax.devices()],
                **io.provenance()["machine"], "versions": io.package_versions()}
     if not args.json:
         print(f"# {machine['backend']} {machine['devices']} {machine['platform']}, {machine['cpus']} CPUs")
     runners = {"matmul": bench_matmul, "iqe": bench_iqe, "agents": lambda: bench_agents(args.sizes),
                "cgcivl": lambda: [r for size in args.sizes for r in bench_cgcivl_breakdown(size)],
+               "eval": lambda: [r for size in args.sizes for r in bench_eval(size=size)],
                "generation": bench_generation}
     for group in groups:
         for rec in runners[group]():

@@ -26,6 +26,30 @@ def reset_seeded(env, seed: int, task_id: int):
     return env.reset(seed=seed, options=dict(task_id=task_id))
 
 
+def play(policy, envs, seeds, task_id: int) -> list[tuple[bool, int]]:
+    """Play one episode per env in lockstep; finished episodes repeat their last observation, so the
+    batch shape never changes. Returns (success, length) per env."""
+    obs, goals = [], []
+    for env, seed in zip(envs, seeds):
+        ob, info = reset_seeded(env, seed, task_id)
+        obs.append(ob)
+        goals.append(info["goal"])
+    obs, goals = np.asarray(obs, np.float32), np.asarray(goals, np.float32)
+    done = np.zeros(len(envs), bool)
+    success = np.zeros(len(envs), bool)
+    length = np.zeros(len(envs), np.int64)
+    while not done.all():
+        actions = np.clip(np.asarray(policy(obs, goals)), -1.0, 1.0)
+        for k in np.flatnonzero(~done):
+            ob, _, terminated, truncated, info = envs[k].step(actions[k])
+            obs[k] = ob
+            length[k] += 1
+            if terminated or truncated:
+                done[k] = True
+                success[k] = bool(info["success"])
+    return list(zip(success.tolist(), length.tolist()))
+
+
 class Evaluator:
     """Holds `num_episodes` envs of one dataset's eval env; `run` plays every configured task."""
 
@@ -34,29 +58,17 @@ class Evaluator:
         self.tasks = list(tasks)
         self.envs = [make_eval_env(dataset) for _ in range(num_episodes)]
 
-    def run_task(self, policy, task_id: int, run_seed: int, step: int) -> list[dict]:
-        """`policy(observations [K, d], goals [K, d]) -> actions [K, a]`, called with all K episodes every
-        step (finished ones repeat their last observation, so the batch shape never changes)."""
-        obs, goals = [], []
-        for k, env in enumerate(self.envs):
-            ob, info = reset_seeded(env, episode_seed(run_seed, step, task_id, k), task_id)
-            obs.append(ob)
-            goals.append(info["goal"])
-        obs, goals = np.asarray(obs, np.float32), np.asarray(goals, np.float32)
-        done = np.zeros(len(self.envs), bool)
-        success = np.zeros(len(self.envs), bool)
-        length = np.zeros(len(self.envs), np.int64)
-        while not done.all():
-            actions = np.clip(np.asarray(policy(obs, goals)), -1.0, 1.0)
-            for k in np.flatnonzero(~done):
-                ob, _, terminated, truncated, info = self.envs[k].step(actions[k])
-                obs[k] = ob
-                length[k] += 1
-                if terminated or truncated:
-                    done[k] = True
-                    success[k] = bool(info["success"])
-        return [{"task_id": task_id, "episode": k, "success": float(success[k]), "episode_length": int(length[k])}
-                for k in range(len(self.envs))]
+    def run_task(self, policy, task_id: int, run_seed: int, step: int, side_by_side: bool = True) -> list[dict]:
+        """`policy(observations [K, d], goals [K, d]) -> actions [K, a]`. Side by side (the default), all K
+        episodes advance together, one policy call per step; otherwise one episode at a time (K = 1), the
+        reference the batched path is measured and tested against."""
+        seeds = [episode_seed(run_seed, step, task_id, k) for k in range(len(self.envs))]
+        if side_by_side:
+            outcomes = play(policy, self.envs, seeds, task_id)
+        else:
+            outcomes = [o for env, seed in zip(self.envs, seeds) for o in play(policy, [env], [seed], task_id)]
+        return [{"task_id": task_id, "episode": k, "success": float(ok), "episode_length": int(n)}
+                for k, (ok, n) in enumerate(outcomes)]
 
     def run(self, policy, run_seed: int, step: int) -> list[dict]:
         rows = []
