@@ -41,12 +41,74 @@ def test_table_means_stds_paper_and_not_run(tmp_path):
     assert row.paper_mean == 63 and row.paper_std == 6 and row["diff"] == pytest.approx(-8.0)
     other = frame[(frame.dataset == ds) & (frame.method == "hiql")].iloc[0]
     assert other.status == "not run" and other.n_seeds == 0 and np.isnan(other.success_mean)
-    assert len(frame) == 27 * 7
+    assert (frame.row == "dataset").sum() == 27 * 7
+    assert (frame.row == "average").sum() == 8 * 7  # 8 groups of several datasets (scene has one)
 
     csv = pd.read_csv(tmp_path / "out" / "table1.csv")
     assert {"dataset", "method", "n_seeds", "success_mean", "success_std", "paper_mean", "paper_std"} <= set(csv.columns)
     assert csv.loc[(csv.dataset == ds) & (csv.method == "hiql"), "success_mean"].isna().all()
     md = (tmp_path / "out" / "table1.md").read_text()
-    assert "55.0 ± 5.0 (63 ± 6, -8.0)" in md and "not run (79 ± 15)" in md
+    assert "**55.0 ± 5.0** (63 ± 6, -8.0)" in md and "not run (79 ± 15)" in md  # bold: the row's best
     tex = (tmp_path / "out" / "table1.tex").read_text()
-    assert "\\toprule" in tex and "55.0$\\pm$5.0 (63)" in tex
+    assert "\\toprule" in tex and "\\textbf{55.0$\\pm$5.0} (63)" in tex  # the row's only run cell is its best
+
+
+def test_bold_within_95_percent_of_the_row_best(tmp_path):
+    ds = "pointmaze-large-stitch-v0"
+    rates = {"gcivl": 0.5, "hiql": 0.48, "qrl": 0.47, "gcbc": 0.0}  # best 50: 48 >= 47.5 is bold, 47 is not
+    paths = [synthetic_run(tmp_path, m, ds, 0, {10: [r] * 5}) for m, r in rates.items()]
+    frame = write_table1(paths, final_evals=1, out_prefix=tmp_path / "t1", title="t")
+    bold = frame[(frame.dataset == ds)].set_index("method")["bold"]
+    assert bold["gcivl"] and bold["hiql"] and not bold["qrl"] and not bold["gcbc"]
+    assert not bold["cgcivl"]  # not run: never bold
+    md = (tmp_path / "t1.md").read_text()
+    assert "**50.0 ± 0.0** (12 ± 6, +38.0)" in md and "| 47.0 ± 0.0 (84 ± 15, -37.0)" in md
+
+
+def test_all_zero_row_has_no_bold(tmp_path):
+    paths = [synthetic_run(tmp_path, m, "cube-quadruple-play-v0", 0, {10: [0] * 5}) for m in ("gcivl", "hiql")]
+    frame = write_table1(paths, final_evals=1, out_prefix=tmp_path / "t1", title="t")
+    assert not frame.bold.any()
+
+
+def test_group_average_only_when_every_dataset_ran(tmp_path):
+    navigate = ["pointmaze-medium-navigate-v0", "pointmaze-large-navigate-v0", "pointmaze-giant-navigate-v0"]
+    rates = [0.2, 0.4, 0.9]
+    paths = [synthetic_run(tmp_path, "gcivl", ds, 0, {10: [r] * 5}) for ds, r in zip(navigate, rates)]
+    paths += [synthetic_run(tmp_path, "hiql", navigate[0], 0, {10: [1.0] * 5})]
+    frame = write_table1(paths, final_evals=1, out_prefix=tmp_path / "t1", title="t")
+    avg = frame[(frame.row == "average") & (frame.env == "pointmaze") & (frame.dataset_type == "navigate")]
+    avg = avg.set_index("method")
+    assert avg.loc["gcivl", "success_mean"] == pytest.approx(50.0) and avg.loc["gcivl", "status"] == "run"
+    assert avg.loc["gcivl", "paper_mean"] == pytest.approx(36.0)  # the paper's own average (63+45+0)/3
+    assert avg.loc["hiql", "status"] == "not run" and np.isnan(avg.loc["hiql", "success_mean"])
+    md = (tmp_path / "t1.md").read_text()
+    assert "| pointmaze | navigate | average performance | not run (13.00) | 50.0 (36.00) |" in md
+
+
+def test_iqm_and_stratified_bootstrap_by_hand():
+    from cgcivl.report.stats import iqm, stratified_bootstrap_ci
+
+    assert iqm([1, 2, 3, 4, 5, 6, 7, 8]) == pytest.approx(4.5)  # drops 1, 2 and 7, 8
+    assert iqm([10, 0, 30, 20]) == pytest.approx(15.0)  # drops 0 and 30
+    assert iqm([3, 1, 2]) == pytest.approx(2.0)  # int(0.75) = 0 dropped: the mean
+    # Strata constant within: every stratified resample is the same multiset, so the interval is a point.
+    lo, hi = stratified_bootstrap_ci([[0.0] * 4, [100.0] * 4], reps=200)
+    assert lo == hi == pytest.approx(iqm([0.0] * 4 + [100.0] * 4))
+    # A spread stratum gives a proper interval around its IQM, wider for fewer runs.
+    rng = np.random.default_rng(1)
+    few, many = rng.normal(50, 10, 5), rng.normal(50, 10, 80)
+    lo5, hi5 = stratified_bootstrap_ci([few], reps=500)
+    lo80, hi80 = stratified_bootstrap_ci([many], reps=500)
+    assert lo5 < iqm(few) < hi5 and lo80 < iqm(many) < hi80
+    assert hi80 - lo80 < hi5 - lo5
+
+
+def test_iqm_table_per_method(tmp_path):
+    paths = [synthetic_run(tmp_path, "gcivl", "pointmaze-medium-navigate-v0", s, {10: [r] * 5})
+             for s, r in enumerate([0.0, 0.2, 0.4, 1.0])]
+    write_table1(paths, final_evals=1, out_prefix=tmp_path / "t1", title="t")
+    table = pd.read_csv(tmp_path / "t1_iqm.csv").set_index("method")
+    assert table.loc["gcivl", "iqm"] == pytest.approx(30.0)  # middle two of 0, 20, 40, 100
+    assert table.loc["gcivl", "n_runs"] == 4 and table.loc["hiql", "n_runs"] == 0
+    assert table.loc["gcivl", "ci_low"] <= 30.0 <= table.loc["gcivl", "ci_high"]

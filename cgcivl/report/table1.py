@@ -1,7 +1,12 @@
-"""Table 1 from Parquet: per dataset x method, mean and std over seeds of each run's final success, beside
-the paper's value and the difference. Cells the config did not run are marked "not run", never filled.
+"""Table 1 from Parquet, in the paper's layout: per environment and dataset type, the dataset rows and
+their average, the seven methods as columns. A cell is mean +- std over seeds of each run's final success,
+beside the paper's value and the difference; cells the config did not run are marked "not run", never
+filled. Bold marks a cell within 95% of its row's best (the paper's rule), among the cells run here.
+A second table gives each method's interquartile mean over all its runs with a 95% stratified-bootstrap
+interval (strata: datasets).
 
-The std is NumPy's population std (ddof=0) over seeds, 0 for a single seed.
+The std is NumPy's population std (ddof=0) over seeds, 0 for a single seed. A group average exists for a
+method only when every dataset of the group ran for it.
 """
 from __future__ import annotations
 
@@ -12,13 +17,15 @@ import pandas as pd
 
 from cgcivl import io
 from cgcivl.config import CONFIG_DIR
+from cgcivl.report.stats import iqm, stratified_bootstrap_ci
 from cgcivl.results import final_successes, load_evals
 
 METHODS = ["gcbc", "gcivl", "gciql", "qrl", "crl", "hiql", "cgcivl"]
 METHOD_LABELS = {"gcbc": "GCBC", "gcivl": "GCIVL", "gciql": "GCIQL", "qrl": "QRL", "crl": "CRL",
                  "hiql": "HIQL", "cgcivl": "CGCIVL"}
-COLUMNS = ["env", "dataset_type", "dataset", "method", "n_seeds", "success_mean", "success_std",
-           "paper_mean", "paper_std", "diff", "status"]
+COLUMNS = ["row", "env", "dataset_type", "dataset", "method", "n_seeds", "success_mean", "success_std",
+           "paper_mean", "paper_std", "diff", "bold", "status"]
+BOLD_FRACTION = 0.95  # the paper's rule: within 95% of the row's best
 
 
 def paper_table() -> pd.DataFrame:
@@ -27,15 +34,24 @@ def paper_table() -> pd.DataFrame:
 
 
 def split_name(dataset: str) -> tuple[str, str]:
-    """'pointmaze-large-stitch-v0' -> ('pointmaze-large', 'stitch')."""
+    """'pointmaze-large-stitch-v0' -> ('pointmaze', 'stitch'); 'cube-double-play-v0' -> ('cube', 'play')."""
     parts = dataset.split("-")
-    return "-".join(parts[:-2]), parts[-2]
+    return parts[0], parts[-2]
 
 
-def table1_frame(eval_paths, final_evals: int) -> pd.DataFrame:
-    """Tidy Table 1: one row per dataset x method of the paper's table (success in percent)."""
+def default_runs(eval_paths, final_evals: int) -> pd.DataFrame:
+    """One row per default-variant run: method, dataset, variant, seed, success (percent)."""
     evals = load_evals(eval_paths)
-    runs = final_successes(evals[evals["variant"] == "default"], final_evals)
+    return final_successes(evals[evals["variant"] == "default"], final_evals)
+
+
+def bold_cells(frame: pd.DataFrame) -> pd.Series:
+    """True where a run cell is within BOLD_FRACTION of the best run cell of its row (best > 0)."""
+    best = frame.groupby("dataset")["success_mean"].transform("max")
+    return (frame["status"] == "run") & (best > 0) & (frame["success_mean"] >= BOLD_FRACTION * best)
+
+
+def dataset_rows(runs: pd.DataFrame) -> pd.DataFrame:
     stats = runs.groupby(["dataset", "method"])["success"].agg(
         n_seeds="count", success_mean="mean", success_std=lambda x: float(np.std(x, ddof=0)))
     paper = paper_table().rename(columns={"success_mean": "paper_mean", "success_std": "paper_std"})
@@ -43,63 +59,150 @@ def table1_frame(eval_paths, final_evals: int) -> pd.DataFrame:
     frame["n_seeds"] = frame["n_seeds"].fillna(0).astype(int)
     frame["diff"] = frame["success_mean"] - frame["paper_mean"]
     frame["status"] = np.where(frame["n_seeds"] > 0, "run", "not run")
+    frame["row"] = "dataset"
     frame[["env", "dataset_type"]] = [split_name(d) for d in frame["dataset"]]
-    order = {m: i for i, m in enumerate(METHODS)}
-    frame["_row"] = frame["dataset"].map({d: i for i, d in enumerate(dict.fromkeys(paper["dataset"]))})
-    frame = frame.sort_values(["_row", "method"], key=lambda s: s.map(order) if s.name == "method" else s)
+    frame["bold"] = bold_cells(frame)
+    return frame
+
+
+def average_rows(frame: pd.DataFrame) -> pd.DataFrame:
+    """The paper's "average performance" row of each (environment, type) group with several datasets."""
+    rows = []
+    for (env, kind), group in frame.groupby(["env", "dataset_type"], sort=False):
+        if group["dataset"].nunique() < 2:
+            continue
+        for method, cells in group.groupby("method", sort=False):
+            complete = (cells["status"] == "run").all()
+            rows.append({"row": "average", "env": env, "dataset_type": kind, "dataset": "average",
+                         "method": method, "n_seeds": int(cells["n_seeds"].min()),
+                         "success_mean": cells["success_mean"].mean() if complete else np.nan,
+                         "success_std": np.nan, "paper_mean": cells["paper_mean"].mean(), "paper_std": np.nan,
+                         "bold": False, "status": "run" if complete else "not run"})
+    avg = pd.DataFrame(rows)
+    avg["diff"] = avg["success_mean"] - avg["paper_mean"]
+    return avg
+
+
+def table1_frame(eval_paths, final_evals: int) -> pd.DataFrame:
+    """Tidy Table 1: dataset rows and group averages, in the paper's order (success in percent)."""
+    frame = dataset_rows(default_runs(eval_paths, final_evals))
+    frame = pd.concat([frame, average_rows(frame)], ignore_index=True)
+    group_order = {g: i for i, g in enumerate(dict.fromkeys(zip(frame["env"], frame["dataset_type"])))}
+    dataset_order = {d: i for i, d in enumerate(dict.fromkeys(paper_table()["dataset"]))}
+    frame["_group"] = [group_order[g] for g in zip(frame["env"], frame["dataset_type"])]
+    frame["_row"] = frame["dataset"].map(dataset_order).fillna(len(dataset_order))  # averages last
+    frame["_method"] = frame["method"].map({m: i for i, m in enumerate(METHODS)})
+    frame = frame.sort_values(["_group", "_row", "_method"])
     return frame[COLUMNS].reset_index(drop=True)
 
 
+def iqm_frame(eval_paths, final_evals: int, reps: int = 2000) -> pd.DataFrame:
+    """Per method: IQM of all its default runs (percent) and a 95% stratified-bootstrap interval."""
+    runs = default_runs(eval_paths, final_evals)
+    rows = []
+    for method in METHODS:
+        mine = runs[runs["method"] == method]
+        if mine.empty:
+            rows.append({"method": method, "n_runs": 0, "n_datasets": 0, "iqm": np.nan, "ci_low": np.nan,
+                         "ci_high": np.nan, "mean": np.nan})
+            continue
+        strata = [g["success"].to_numpy() for _, g in mine.groupby("dataset")]
+        lo, hi = stratified_bootstrap_ci(strata, reps=reps)
+        rows.append({"method": method, "n_runs": len(mine), "n_datasets": len(strata),
+                     "iqm": iqm(mine["success"]), "ci_low": lo, "ci_high": hi, "mean": mine["success"].mean()})
+    return pd.DataFrame(rows)
+
+
+# ------------------------------------------------------------------------------------------- rendering
+def _bold_md(text: str, bold: bool) -> str:
+    return f"**{text}**" if bold else text
+
+
 def _cell_md(row) -> str:
+    if row.row == "average":
+        ours = "not run" if row.status != "run" else f"{row.success_mean:.1f}"
+        return f"{ours} ({row.paper_mean:.2f})"
     paper = f"{row.paper_mean:.0f} ± {row.paper_std:.0f}"
     if row.status != "run":
         return f"not run ({paper})"
-    return f"{row.success_mean:.1f} ± {row.success_std:.1f} ({paper}, {row.diff:+.1f})"
+    ours = _bold_md(f"{row.success_mean:.1f} ± {row.success_std:.1f}", row.bold)
+    return f"{ours} ({paper}, {row.diff:+.1f})"
 
 
-def to_markdown(frame: pd.DataFrame, title: str) -> str:
+def _label(row) -> str:
+    return "average performance" if row.row == "average" else row.dataset
+
+
+def to_markdown(frame: pd.DataFrame, iqm_table: pd.DataFrame, title: str) -> str:
     lines = [f"# {title}", "",
              "Success rate (%) over OGBench's five evaluation tasks: ours as mean ± std over seeds, then "
-             "(paper mean ± std, ours − paper). Cells this config did not run say so.", ""]
+             "(paper mean ± std, ours − paper). **Bold**: within 95% of the row's best among the cells run "
+             "here. Average rows: mean over the group's datasets (paper's average in brackets), only where "
+             "every dataset of the group ran. Cells this config did not run say so.", ""]
     header = ["Environment", "Type", "Dataset"] + [METHOD_LABELS[m] for m in METHODS]
     lines += ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    for dataset, rows in frame.groupby("dataset", sort=False):
+    for _, rows in frame.groupby(["env", "dataset_type", "dataset"], sort=False):
         cells = {r.method: _cell_md(r) for r in rows.itertuples()}
-        first = rows.iloc[0]
-        lines.append("| " + " | ".join([first.env, first.dataset_type, dataset] + [cells[m] for m in METHODS]) + " |")
-    seeds = frame.loc[frame.status == "run", "n_seeds"]
-    lines += ["", f"Runs: {int(seeds.sum())} over {len(seeds)} cells."]
+        first = next(rows.itertuples())
+        lines.append("| " + " | ".join([first.env, first.dataset_type, _label(first)]
+                                       + [cells[m] for m in METHODS]) + " |")
+    seeds = frame.loc[(frame.status == "run") & (frame.row == "dataset"), "n_seeds"]
+    lines += ["", f"Runs: {int(seeds.sum())} over {len(seeds)} cells.", "",
+              "## Aggregate over all runs", "",
+              "Interquartile mean of the runs' final success (%) per method, over every dataset it ran here, "
+              "with a 95% stratified-bootstrap interval (2000 resamples of seeds within datasets).", "",
+              "| Method | Runs | Datasets | IQM | 95% interval | Mean |", "|---|---|---|---|---|---|"]
+    for r in iqm_table.itertuples():
+        if r.n_runs == 0:
+            lines.append(f"| {METHOD_LABELS[r.method]} | 0 | 0 | not run | | |")
+        else:
+            lines.append(f"| {METHOD_LABELS[r.method]} | {r.n_runs} | {r.n_datasets} | {r.iqm:.1f} | "
+                         f"[{r.ci_low:.1f}, {r.ci_high:.1f}] | {r.mean:.1f} |")
     return "\n".join(lines) + "\n"
 
 
 def _cell_tex(row) -> str:
-    paper = f"{row.paper_mean:.0f}"
+    if row.row == "average":
+        ours = "--" if row.status != "run" else f"{row.success_mean:.1f}"
+        return f"{ours} ({row.paper_mean:.1f})"
     if row.status != "run":
-        return f"-- ({paper})"
-    return f"{row.success_mean:.1f}$\\pm${row.success_std:.1f} ({paper})"
+        return f"-- ({row.paper_mean:.0f})"
+    ours = f"{row.success_mean:.1f}$\\pm${row.success_std:.1f}"
+    if row.bold:
+        ours = "\\textbf{" + ours + "}"
+    return f"{ours} ({row.paper_mean:.0f})"
 
 
 def to_latex(frame: pd.DataFrame) -> str:
+    """A booktabs tabular (\\usepackage{booktabs}): a rule between environment groups."""
     cols = "lll" + "c" * len(METHODS)
     lines = [f"\\begin{{tabular}}{{{cols}}}", "\\toprule",
              " & ".join(["Environment", "Type", "Dataset"] + [METHOD_LABELS[m] for m in METHODS]) + " \\\\",
              "\\midrule"]
-    for dataset, rows in frame.groupby("dataset", sort=False):
+    previous_group = None
+    for (env, kind, _), rows in frame.groupby(["env", "dataset_type", "dataset"], sort=False):
+        if previous_group is not None and (env, kind) != previous_group:
+            lines.append("\\midrule")
+        previous_group = (env, kind)
         cells = {r.method: _cell_tex(r) for r in rows.itertuples()}
-        first = rows.iloc[0]
-        name = dataset.replace("_", "\\_")
-        lines.append(" & ".join([first.env, first.dataset_type, name] + [cells[m] for m in METHODS]) + " \\\\")
+        first = next(rows.itertuples())
+        label = "\\textit{average}" if first.row == "average" else first.dataset
+        lines.append(" & ".join([env, kind, label] + [cells[m] for m in METHODS]) + " \\\\")
     lines += ["\\bottomrule", "\\end{tabular}"]
     return "\n".join(lines) + "\n"
 
 
 def write_table1(eval_paths, final_evals: int, out_prefix, title: str) -> pd.DataFrame:
+    """table1.{csv,md,tex} and table1_iqm.csv beside them, each written atomically."""
     frame = table1_frame(eval_paths, final_evals)
+    iqm_table = iqm_frame(eval_paths, final_evals)
     out_prefix = Path(out_prefix)
     with io.atomic_path(out_prefix.with_suffix(".csv")) as tmp:
         frame.to_csv(tmp, index=False, float_format="%.4f")
+    with io.atomic_path(out_prefix.parent / f"{out_prefix.name}_iqm.csv") as tmp:
+        iqm_table.to_csv(tmp, index=False, float_format="%.4f")
     with io.atomic_path(out_prefix.with_suffix(".md")) as tmp:
-        tmp.write_text(to_markdown(frame, title))
+        tmp.write_text(to_markdown(frame, iqm_table, title))
     with io.atomic_path(out_prefix.with_suffix(".tex")) as tmp:
         tmp.write_text(to_latex(frame))
     return frame

@@ -8,6 +8,7 @@ rule table1:
         md=f"{FIGS}/table1.md",
         csv=f"{FIGS}/table1.csv",
         tex=f"{FIGS}/table1.tex",
+        iqm=f"{FIGS}/table1_iqm.csv",
     params:
         final_evals=config["eval"]["final_evals"],
         title=f"Table 1 ({NAME} scale)",
