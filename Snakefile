@@ -29,6 +29,7 @@ NAME = config["name"]
 RESULTS = f"results/{NAME}"
 FIGS = f"paper_figs/{NAME}"
 CELLS = C.cells(config)
+FIGURE_RULES = [f for f in C.FIGURES if f in config.get("figures", {})]
 
 
 wildcard_constraints:
@@ -37,14 +38,17 @@ wildcard_constraints:
     variant="[A-Za-z0-9_.]+",
     seed=r"\d+",
     kind="ant|humanoid",
+    task=r"[1-5]",
 
 
 rule all:
     input:
         expand(f"{FIGS}/table1.{{ext}}", ext=["md", "csv", "tex"]),
+        expand(f"{FIGS}/{{fig}}.{{ext}}", fig=FIGURE_RULES, ext=["png", "pdf"]),
 
 
 include: "workflow/rules/experts.smk"
 include: "workflow/rules/datasets.smk"
 include: "workflow/rules/train.smk"
 include: "workflow/rules/report.smk"
+include: "workflow/rules/figures.smk"

@@ -1,12 +1,16 @@
-"""Benchmarks (a command, not tests): IQE head speed and each agent's training throughput.
+"""Benchmarks (a command, not tests); results and how to read them in BENCHMARKS.md.
 
     python -m cgcivl.bench                  # a table
     python -m cgcivl.bench --json           # one JSON record per measurement
-    python -m cgcivl.bench --only iqe       # one group: matmul, iqe, agents, cgcivl (where its step goes), eval, generation
+    python -m cgcivl.bench --only agents    # one group: matmul, iqe, agents (steps/s, GFLOP/s, fraction of
+                                            # the matmul peak), host (host fraction, NumPy-loop baseline,
+                                            # vmapped seeds), cgcivl (where its step goes), eval, generation
+    python -m cgcivl.bench --sizes paper    # sizes: smoke, default (config.yaml's), paper
 
 Every number is measured in this run on this machine. Agent throughput is gradient steps per second of
 the compiled training chunk (sampling on device included), after compilation, on a synthetic dataset with
-pointmaze's shapes (obs dim 2, action dim 2, 1000 trajectories of 1000 steps).
+pointmaze's shapes (obs dim 2, action dim 2, 1000 trajectories of 1000 steps). FLOPs are XLA's cost
+analysis of one update.
 """
 from __future__ import annotations
 
@@ -24,10 +28,13 @@ from cgcivl import config as C
 from cgcivl import io, nets, sampling
 
 SIZES = {
-    # name: overrides on OGBench's defaults (paper = OGBench's published sizes, batch 1024)
+    # name: overrides on OGBench's defaults (paper = OGBench's published sizes, batch 1024; default = the
+    # default config's sizes, config/config.yaml)
     "smoke": {"batch_size": 256, "value_hidden_dims": [64, 64], "actor_hidden_dims": [64, 64], "latent_dim": 64},
+    "default": {"batch_size": 256, "value_hidden_dims": [256, 256], "actor_hidden_dims": [256, 256]},
     "paper": {},
 }
+CHUNK_STEPS = {"smoke": 200, "default": 100, "paper": 10}  # updates per timed chunk
 
 
 def timeit(fn, *args, min_time: float = 1.0, min_reps: int = 3) -> float:
@@ -80,19 +87,128 @@ def agent_hp(method: str, size: str) -> dict:
     return hp
 
 
-def bench_agent(method: str, size: str, data, steps: int) -> dict:
+def setup_agent(method: str, size: str, data):
     from cgcivl.agents import batch_spec, make_agent
-    from cgcivl.train import train_chunk
 
     hp = agent_hp(method, size)
     agent = make_agent(method, hp, data.actions.shape[1])
     state = agent.init(jax.random.PRNGKey(0), data.observations[:1], data.observations[:1])
-    chunk = jax.jit(functools.partial(train_chunk, agent, batch_spec(agent), steps))
+    return hp, agent, batch_spec(agent), state
+
+
+def size_label(size: str, hp: dict) -> str:
+    return f"{size} (batch {hp['batch_size']}, value {hp.get('value_hidden_dims', '-')}, actor {hp['actor_hidden_dims']})"
+
+
+def update_flops(agent, spec, state, data) -> float:
+    """XLA's count of floating-point operations of one update (sampling included)."""
+    def one(state, key):
+        return agent.update(state, sampling.sample_batch(key, data, spec))
+    cost = jax.jit(one).lower(state, jax.random.PRNGKey(0)).compile().cost_analysis()
+    cost = cost[0] if isinstance(cost, (list, tuple)) else cost
+    return float(cost.get("flops", float("nan")))
+
+
+def bench_agent(method: str, size: str, data, steps: int, peak_gflops: float | None = None) -> list[dict]:
+    """Steps/s of the compiled chunk, and its achieved GFLOP/s against the machine's matmul peak."""
+    from cgcivl.train import train_chunk
+
+    hp, agent, spec, state = setup_agent(method, size, data)
+    chunk = jax.jit(functools.partial(train_chunk, agent, spec, steps))
     key = jax.random.PRNGKey(1)
     sec = timeit(lambda s: chunk(s, key, data)[2], state, min_time=2.0, min_reps=2)
-    dims = f"batch {hp['batch_size']}, value {hp.get('value_hidden_dims', '-')}, actor {hp['actor_hidden_dims']}"
-    return {"name": "train_steps_per_s", "method": method, "size": f"{size} ({dims})", "value": steps / sec,
-            "unit": "steps/s"}
+    label = size_label(size, hp)
+    out = [{"name": "train_steps_per_s", "method": method, "size": label, "value": steps / sec, "unit": "steps/s"}]
+    gflops = update_flops(agent, spec, state, data) * steps / sec / 1e9
+    out.append({"name": "train_gflops", "method": method, "size": label, "value": gflops, "unit": "GFLOP/s"})
+    if peak_gflops:
+        out.append({"name": "train_fraction_of_peak", "method": method, "size": label,
+                    "value": gflops / peak_gflops, "unit": "fraction"})
+    return out
+
+
+def bench_host_fraction(method: str, size: str, data, steps: int, chunks: int = 5) -> dict:
+    """Share of a training loop's time spent outside the compiled chunk: the loop of cgcivl.train (chunk,
+    metrics to the host, finiteness check) against the same chunks with nothing else."""
+    from cgcivl.train import check_finite, train_chunk
+
+    hp, agent, spec, state = setup_agent(method, size, data)
+    chunk = jax.jit(functools.partial(train_chunk, agent, spec, steps), donate_argnums=(0,))
+    key = jax.random.PRNGKey(1)
+    state, key, m = chunk(state, key, data)
+    jax.block_until_ready(m)
+    start = time.perf_counter()
+    for _ in range(chunks):
+        state, key, m = chunk(state, key, data)
+    jax.block_until_ready((state, m))
+    device_only = time.perf_counter() - start
+    start = time.perf_counter()
+    for _ in range(chunks):
+        state, key, m = chunk(state, key, data)
+        check_finite({k: float(v) for k, v in jax.device_get(m).items()}, 0)
+    loop = time.perf_counter() - start
+    return {"name": "host_fraction", "method": method, "size": size_label(size, hp),
+            "value": max(0.0, 1.0 - device_only / loop), "unit": "fraction"}
+
+
+def host_batch(rng, arrays: dict, template: dict) -> dict:
+    """A batch with the shapes of `template`, gathered in NumPy: the cost of host-side sampling."""
+    n = len(arrays["observations"])
+    out = {}
+    for name, leaf in template.items():
+        idx = rng.integers(0, n, leaf.shape[0])
+        if leaf.ndim == 2 and leaf.shape[1] == arrays["observations"].shape[1]:
+            out[name] = arrays["observations"][idx]
+        elif leaf.ndim == 2:
+            out[name] = arrays["actions"][idx]
+        else:
+            out[name] = (rng.random(leaf.shape[0]) < 0.1).astype(leaf.dtype) - 1
+    return out
+
+
+def bench_numpy_loop(method: str, size: str, data, steps: int) -> list[dict]:
+    """The usual reference design: a batch sampled on the host in NumPy each step, one jitted update per
+    step; against the compiled scan (sampling on device) of the same agent."""
+    from cgcivl.train import train_chunk
+
+    hp, agent, spec, state = setup_agent(method, size, data)
+    template = jax.jit(sampling.sample_batch, static_argnums=2)(jax.random.PRNGKey(0), data, spec)
+    arrays = {"observations": np.asarray(data.observations), "actions": np.asarray(data.actions)}
+    update = jax.jit(agent.update, donate_argnums=(0,))
+    rng = np.random.default_rng(0)
+    state, _ = update(state, host_batch(rng, arrays, template))
+    jax.block_until_ready(state)
+    start = time.perf_counter()
+    for _ in range(steps):
+        state, info = update(state, host_batch(rng, arrays, template))
+        float(info[next(iter(info))])  # the per-step metric read such loops do for logging
+    baseline = steps / (time.perf_counter() - start)
+    _, _, _, state = setup_agent(method, size, data)
+    chunk = jax.jit(functools.partial(train_chunk, agent, spec, steps))
+    key = jax.random.PRNGKey(1)
+    ours = steps / timeit(lambda s: chunk(s, key, data)[2], state, min_time=2.0, min_reps=2)
+    label = size_label(size, hp)
+    return [{"name": "numpy_loop_steps_per_s", "method": method, "size": label, "value": baseline, "unit": "steps/s"},
+            {"name": "scan_over_numpy_loop", "method": method, "size": label, "value": ours / baseline, "unit": "x"}]
+
+
+def bench_vmap_seeds(method: str, size: str, data, steps: int, seeds: int = 3) -> list[dict]:
+    """Steps/s per seed: `seeds` seeds in one vmapped chunk vs one seed per chunk."""
+    from cgcivl.train import train_chunk
+
+    hp, agent, spec, _ = setup_agent(method, size, data)
+    keys = jax.random.split(jax.random.PRNGKey(0), seeds)
+    example = data.observations[:1]
+    states = jax.vmap(lambda k: agent.init(k, example, example))(keys)
+    one = jax.jit(functools.partial(train_chunk, agent, spec, steps))
+    many = jax.jit(jax.vmap(functools.partial(train_chunk, agent, spec, steps), in_axes=(0, 0, None)))
+    single_state = jax.tree_util.tree_map(lambda x: x[0], states)
+    t_one = timeit(lambda s: one(s, keys[0], data)[2], single_state, min_time=2.0, min_reps=2)
+    t_many = timeit(lambda s: many(s, keys, data)[2], states, min_time=2.0, min_reps=2)
+    label = size_label(size, hp)
+    return [{"name": "steps_per_s_per_seed_alone", "method": method, "size": label, "value": steps / t_one, "unit": "steps/s"},
+            {"name": f"steps_per_s_per_seed_vmap{seeds}", "method": method, "size": label,
+             "value": steps * seeds / t_many, "unit": "steps/s"}]
 
 
 def bench_cgcivl_breakdown(size: str = "paper") -> list[dict]:
@@ -164,12 +280,25 @@ def untrained_expert(kind: str, out_dir: str) -> str:
     return out_dir
 
 
-def bench_agents(sizes) -> list[dict]:
+def bench_agents(sizes, peak_gflops=None) -> list[dict]:
     from cgcivl.agents import AGENTS
 
     data = synthetic_data()
-    steps = {"smoke": 200, "paper": 10}
-    return [bench_agent(m, size, data, steps[size]) for size in sizes for m in AGENTS]
+    return [r for size in sizes for m in AGENTS for r in bench_agent(m, size, data, CHUNK_STEPS[size], peak_gflops)]
+
+
+def bench_host(sizes) -> list[dict]:
+    """Host fraction, the NumPy-loop baseline and vmapped seeds, for every agent."""
+    from cgcivl.agents import AGENTS
+
+    data = synthetic_data()
+    out = []
+    for size in sizes:
+        for m in AGENTS:
+            out.append(bench_host_fraction(m, size, data, CHUNK_STEPS[size]))
+            out += bench_numpy_loop(m, size, data, CHUNK_STEPS[size])
+            out += bench_vmap_seeds(m, size, data, CHUNK_STEPS[size])
+    return out
 
 
 def bench_eval(episodes: int = 50, size: str = "paper") -> list[dict]:
@@ -203,19 +332,30 @@ def bench_eval(episodes: int = 50, size: str = "paper") -> list[dict]:
     return records
 
 
+GROUPS = ("matmul", "iqe", "agents", "host", "cgcivl", "eval", "generation")
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument("--json", action="store_true", help="one JSON record per measurement")
-    parser.add_argument("--only", choices=["matmul", "iqe", "agents", "cgcivl", "eval", "generation"],
-                        action="append")
+    parser.add_argument("--only", choices=GROUPS, action="append")
     parser.add_argument("--sizes", nargs="+", default=list(SIZES), choices=list(SIZES))
     args = parser.parse_args(argv)
-    groups = args.only or ["matmul", "iqe", "agents", "cgcivl", "eval", "generation"]
+    groups = args.only or list(GROUPS)
     machine = {"backend": jax.default_backend(), "devices": [str(d) for d in jax.devices()],
                **io.provenance()["machine"], "versions": io.package_versions()}
     if not args.json:
         print(f"# {machine['backend']} {machine['devices']} {machine['platform']}, {machine['cpus']} CPUs")
-    runners = {"matmul": bench_matmul, "iqe": bench_iqe, "agents": lambda: bench_agents(args.sizes),
+    peak = {}  # the matmul peak of this run, for the agents' fraction of it
+
+    def matmul():
+        records = bench_matmul()
+        peak["gflops"] = records[0]["value"]
+        return records
+
+    runners = {"matmul": matmul, "iqe": bench_iqe,
+               "agents": lambda: bench_agents(args.sizes, peak.get("gflops") or bench_matmul()[0]["value"]),
+               "host": lambda: bench_host(args.sizes),
                "cgcivl": lambda: [r for size in args.sizes for r in bench_cgcivl_breakdown(size)],
                "eval": lambda: [r for size in args.sizes for r in bench_eval(size=size)],
                "generation": bench_generation}

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import jsonschema
+import numpy as np
 import yaml
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
@@ -132,6 +133,15 @@ def check_semantics(cfg: dict) -> None:
             f"run.eval_interval={run['eval_interval']} must be a multiple of "
             f"run.log_interval={run['log_interval']}"
         )
+    rule = restriction(cfg)
+    for key, chosen in rule.items():
+        configured = set(cfg[key]) | (set(cfg.get("figures", {}).get("seeds") or []) if key == "seeds" else set())
+        unknown = sorted(chosen - configured, key=str)
+        if unknown and key != "variants":  # figure sweeps add variants beyond cfg["variants"]
+            raise ConfigError(f"restrict.{key}: {unknown} not in the config's {key} {sorted(configured, key=str)}")
+    ckpt = run.get("checkpoint_interval")
+    if ckpt is not None and ckpt % run["log_interval"]:
+        raise ConfigError(f"run.checkpoint_interval={ckpt} must be a multiple of run.log_interval={run['log_interval']}")
     defaults = agent_defaults()
     overrides = cfg.get("overrides", {})
     known_anywhere = set().union(*(set(v) for v in defaults.values())) | {"eval_episodes"}
@@ -158,7 +168,14 @@ def check_semantics(cfg: dict) -> None:
         applies = parse_variant(variant)[0]
         if not applies & set(cfg["methods"]):
             raise ConfigError(f"variant {variant!r} applies to {sorted(applies)}, none of methods {cfg['methods']}")
-    for cell in cells(cfg):
+    for fig in FIGURES:
+        for cell in figure_cells(cfg, fig) if fig in cfg.get("figures", {}) else []:
+            if cell.dataset not in dataset_protocols():
+                raise ConfigError(f"figures.{fig}: unknown dataset {cell.dataset!r}; allowed: "
+                                  f"{sorted(dataset_protocols())}")
+            if cell.method not in parse_variant(cell.variant)[0]:
+                raise ConfigError(f"figures.{fig}: variant {cell.variant!r} does not apply to {cell.method}")
+    for cell in all_cells(cfg):
         hp = resolve(cfg, cell)
         _check_goal_probabilities(cell, hp)
         if hp["train_steps"] % run["eval_interval"]:
@@ -221,8 +238,36 @@ def parse_variant(variant: str) -> tuple[set[str], dict]:
     return methods, overrides
 
 
+RESTRICT_KEYS = ("methods", "datasets", "variants", "seeds")
+
+
+def restriction(cfg: dict) -> dict:
+    """The `restrict` key as sets (seeds as ints: `--config restrict=...` passes every value as a string)."""
+    out = {}
+    for key, values in (cfg.get("restrict") or {}).items():
+        if key not in RESTRICT_KEYS:
+            raise ConfigError(f"restrict.{key}: unknown; allowed {list(RESTRICT_KEYS)}")
+        if key == "seeds":
+            bad = [v for v in values if not str(v).isdigit()]
+            if bad:
+                raise ConfigError(f"restrict.seeds: {bad} are not non-negative integers")
+            values = [int(v) for v in values]
+        out[key] = set(values)
+    return out
+
+
+def _restrict(cfg: dict, cells_: list[Cell]) -> list[Cell]:
+    rule = restriction(cfg)
+    return [c for c in cells_ if all(getattr(c, k[:-1]) in v for k, v in rule.items())]
+
+
 def cells(cfg: dict) -> list[Cell]:
-    """Every training cell of a config, in a stable order: a variant runs for the methods it applies to."""
+    """Every training cell of a config, in a stable order: a variant runs for the methods it applies to.
+    `restrict` keeps only the cells of the chosen methods, datasets, variants and seeds."""
+    return _restrict(cfg, _all_table_cells(cfg))
+
+
+def _all_table_cells(cfg: dict) -> list[Cell]:
     applies = {v: parse_variant(v)[0] for v in cfg["variants"]}
     return [
         Cell(method, dataset, variant, seed)
@@ -232,6 +277,47 @@ def cells(cfg: dict) -> list[Cell]:
         if method in applies[variant]
         for seed in cfg["seeds"]
     ]
+
+
+FIGURES = ("fig1", "fig3", "fig4", "fig5", "fig6")
+
+
+def sweep_variant(prefix: str, value: float) -> str:
+    """The variant name of one sweep value: ('alpha', 0.5) -> 'alpha0.5', ('eta', 1.0) -> 'eta1'."""
+    return f"{prefix}{np.format_float_positional(float(value), trim='-')}"
+
+
+def figure_spec(cfg: dict, fig: str) -> dict:
+    spec = cfg.get("figures", {}).get(fig)
+    if spec is None:
+        raise ConfigError(f"figures.{fig}: not configured in {cfg['name']!r}; add it to the config to render {fig}")
+    return spec
+
+
+def figure_cells(cfg: dict, fig: str) -> list[Cell]:
+    """The training cells a figure reads (its sweep over the config's figure seeds)."""
+    spec = figure_spec(cfg, fig)
+    seeds = cfg["figures"].get("seeds") or cfg["seeds"]
+    if fig == "fig3":
+        return _restrict(cfg, [Cell(m, spec["dataset"], spec["variant"], spec["seed"]) for m in spec["methods"]])
+    if fig == "fig1":
+        method, variants = spec["method"], [sweep_variant("alpha", a) for a in spec["alphas"]]
+    elif fig == "fig4":
+        method, variants = "cgcivl", [sweep_variant("alpha", a) for a in spec["alphas"]]
+    elif fig == "fig5":
+        method, variants = "cgcivl", [sweep_variant("eta", e) for e in spec["etas"]]
+    else:
+        method, variants = "cgcivl", ["default", "nohf", "noqd"]
+    return _restrict(cfg, [Cell(method, d, v, s) for d in spec["datasets"] for v in variants for s in seeds])
+
+
+def all_cells(cfg: dict) -> list[Cell]:
+    """Table 1's cells and every configured figure's, each once, in a stable order."""
+    out = dict.fromkeys(cells(cfg))
+    for fig in FIGURES:
+        if fig in cfg.get("figures", {}):
+            out.update(dict.fromkeys(figure_cells(cfg, fig)))
+    return list(out)
 
 
 def resolve(cfg: dict, cell: Cell) -> dict:

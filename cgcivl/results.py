@@ -6,7 +6,13 @@ commit) is in the file's schema metadata. See results/README.md.
 """
 from __future__ import annotations
 
+import argparse
+import sys
+from pathlib import Path
+
 import pandas as pd
+
+from cgcivl import io
 
 
 EVAL_COLUMNS = ["method", "dataset", "variant", "seed", "step", "task_id", "episode", "success", "episode_length"]
@@ -32,3 +38,35 @@ def final_successes(evals: pd.DataFrame, final_evals: int) -> pd.DataFrame:
     rows = [{**dict(zip(keys, k)), "success": 100.0 * final_success(g, final_evals)}
             for k, g in evals.groupby(keys, sort=True)]
     return pd.DataFrame(rows, columns=keys + ["success"])
+
+
+def find_runs(results_dir, method=None, dataset=None, variant=None, seed=None) -> list[Path]:
+    """eval.parquet of every finished run under results/<name>/, optionally only the matching cells."""
+    pattern = "/".join(["runs", method or "*", dataset or "*", variant or "*",
+                        "seed*" if seed is None else f"seed{seed}", "eval.parquet"])
+    return sorted(Path(results_dir).glob(pattern))
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description="Per-run final success (%) of the runs under a results folder.")
+    parser.add_argument("results_dir", help="results/<config name>")
+    for key in ("method", "dataset", "variant"):
+        parser.add_argument(f"--{key}")
+    parser.add_argument("--seed", type=int)
+    parser.add_argument("--final-evals", type=int, default=3, help="evaluations averaged per run (default 3)")
+    parser.add_argument("--out", help="write the table as CSV here")
+    args = parser.parse_args(argv)
+    paths = find_runs(args.results_dir, args.method, args.dataset, args.variant, args.seed)
+    if not paths:
+        print(f"error: no runs under {args.results_dir} match", file=sys.stderr)
+        return 2
+    table = final_successes(load_evals(paths), args.final_evals)
+    print(table.to_string(index=False, float_format=lambda x: f"{x:.1f}"))
+    if args.out:
+        with io.atomic_path(args.out) as tmp:
+            table.to_csv(tmp, index=False, float_format="%.4f")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -7,6 +7,7 @@ in (state, key, data), so seeds can be vmapped over it.
 from __future__ import annotations
 
 import functools
+import json
 import time
 from pathlib import Path
 
@@ -25,8 +26,59 @@ from cgcivl.config import Cell
 from cgcivl.evaluate import Evaluator
 
 
+CHECKPOINT = "checkpoint.msgpack"
+
+
 class DivergenceError(RuntimeError):
     """A loss or parameter became NaN or Inf; no result is written for the run."""
+
+
+class CheckpointError(RuntimeError):
+    """A checkpoint that cannot be resumed from (corrupt, or written for another cell, config or dataset)."""
+
+
+def save_checkpoint(path, state, key, step: int, fingerprint: str, progress: dict) -> None:
+    """Everything a resumed run needs to continue exactly: the training state, the sampling key, the step
+    and the rows and timings so far; written atomically, so a kill leaves the previous checkpoint."""
+    blob = flax.serialization.msgpack_serialize({
+        "fingerprint": fingerprint, "step": step, "key": np.asarray(jax.device_get(key)),
+        "state": flax.serialization.to_state_dict(jax.device_get(state)),
+        "progress": json.dumps(progress)})
+    io.save_bytes(path, blob)
+
+
+def load_checkpoint(path, template_state, fingerprint: str):
+    """(state, key, step, progress) from `path`; CheckpointError if it is unreadable or not this run's."""
+    path = Path(path)
+    try:
+        raw = flax.serialization.msgpack_restore(path.read_bytes())
+        found = raw["fingerprint"]
+    except Exception as err:  # any decoding failure means the file cannot be trusted
+        raise CheckpointError(f"{path}: corrupt checkpoint ({type(err).__name__}: {err}); delete it to "
+                              f"train this cell from scratch") from None
+    if found != fingerprint:
+        raise CheckpointError(f"{path}: written for another cell, config or dataset (fingerprint {found}, "
+                              f"this run {fingerprint}); delete it to train from scratch")
+    try:
+        state = flax.serialization.from_state_dict(template_state, raw["state"])
+        shapes_match = all(a.shape == b.shape for a, b in zip(jax.tree_util.tree_leaves(state),
+                                                              jax.tree_util.tree_leaves(template_state)))
+    except (KeyError, ValueError, TypeError) as err:
+        raise CheckpointError(f"{path}: incompatible checkpoint ({err}); delete it to train from scratch") from None
+    if not shapes_match:
+        raise CheckpointError(f"{path}: incompatible checkpoint (parameter shapes differ); delete it")
+    return state, jnp.asarray(raw["key"]), int(raw["step"]), json.loads(raw["progress"])
+
+
+def run_fingerprint(cell: Cell, hp: dict, dataset_path) -> str:
+    """What a checkpoint must have been written for: the cell, its hyperparameters and the dataset bytes
+    (the sha256 its sidecar recorded, else the file's size)."""
+    from cgcivl.config import digest
+
+    sidecar = Path(str(dataset_path) + ".json")
+    data_id = (json.loads(sidecar.read_text())["files"].get(Path(dataset_path).name, {}).get("sha256")
+               if sidecar.exists() else None) or Path(dataset_path).stat().st_size
+    return digest({"cell": cell.__dict__, "hp": hp, "data": data_id})
 
 
 def all_finite(tree) -> jax.Array:
@@ -63,9 +115,14 @@ def load_params(agent, data, run_dir):
     return flax.serialization.from_bytes(template, (Path(run_dir) / "params.msgpack").read_bytes())
 
 
-def train_cell(cell: Cell, hp: dict, dataset_path, out_dir, config_hash: str = "", show_progress: bool = True):
+def train_cell(cell: Cell, hp: dict, dataset_path, out_dir, config_hash: str = "", show_progress: bool = True,
+               checkpoint_interval: int | None = None):
     """Train and evaluate one cell; write params.msgpack (final parameters), train.parquet, eval.parquet and
-    run.json into `out_dir` (run.json last: its presence marks a finished run)."""
+    run.json into `out_dir` (run.json last: its presence marks a finished run).
+
+    Every `checkpoint_interval` steps (default: each evaluation) the run saves `checkpoint.msgpack`; a run
+    that finds one resumes from it and ends with the same files as an uninterrupted run. The checkpoint
+    is removed once the run is complete."""
     out_dir = Path(out_dir)
     start = time.perf_counter()
     evaluator = Evaluator(cell.dataset, hp["eval_episodes"], hp["eval_tasks"])
@@ -86,18 +143,25 @@ def train_cell(cell: Cell, hp: dict, dataset_path, out_dir, config_hash: str = "
     compile_time = time.perf_counter() - t0
     act = jax.jit(lambda params, obs, goals: agent.act(params, obs, goals, jax.random.PRNGKey(0), 0.0))
 
-    train_rows, eval_rows = [], []
-    train_time = eval_time = 0.0
-    key = k_train
-    with tqdm(total=hp["train_steps"], desc=f"{cell.method} {cell.dataset} s{cell.seed}", unit="step",
-              disable=not show_progress, mininterval=5.0) as bar:
-        for step in range(hp["log_interval"], hp["train_steps"] + 1, hp["log_interval"]):
+    checkpoint = out_dir / CHECKPOINT
+    fingerprint = run_fingerprint(cell, hp, dataset_path)
+    progress = {"train_rows": [], "eval_rows": [], "train_time": 0.0, "eval_time": 0.0}
+    key, done_steps = k_train, 0
+    if checkpoint.exists():
+        state, key, done_steps, progress = load_checkpoint(checkpoint, state, fingerprint)
+        tqdm.write(f"{cell.run_dir}: resuming from its checkpoint at step {done_steps}")
+    every = checkpoint_interval or hp["eval_interval"]
+    if every % hp["log_interval"]:
+        raise ValueError(f"checkpoint_interval {every} must be a multiple of log_interval {hp['log_interval']}")
+    with tqdm(total=hp["train_steps"], initial=done_steps, desc=f"{cell.method} {cell.dataset} s{cell.seed}",
+              unit="step", disable=not show_progress, mininterval=5.0) as bar:
+        for step in range(done_steps + hp["log_interval"], hp["train_steps"] + 1, hp["log_interval"]):
             t0 = time.perf_counter()
             state, key, metrics = chunk(state, key, data)
             metrics = {k: float(v) for k, v in jax.device_get(metrics).items()}
-            train_time += time.perf_counter() - t0
+            progress["train_time"] += time.perf_counter() - t0
             check_finite(metrics, step)
-            train_rows.append({"step": step, **metrics})
+            progress["train_rows"].append({"step": step, **metrics})
             bar.update(hp["log_interval"])
             bar.set_postfix(value_loss=f"{metrics.get('value_loss', float('nan')):.3g}", refresh=False)
             if step % hp["eval_interval"] == 0:
@@ -105,20 +169,25 @@ def train_cell(cell: Cell, hp: dict, dataset_path, out_dir, config_hash: str = "
                 params = state.params
                 policy = lambda obs, goals: act(params, obs, goals)  # noqa: E731
                 for row in evaluator.run(policy, cell.seed, step):
-                    eval_rows.append({"step": step, **row})
-                eval_time += time.perf_counter() - t0
+                    progress["eval_rows"].append({"step": step, **row})
+                progress["eval_time"] += time.perf_counter() - t0
+            if step % every == 0 and step < hp["train_steps"]:
+                save_checkpoint(checkpoint, state, key, step, fingerprint, progress)
     evaluator.close()
 
     ids = {"method": cell.method, "dataset": cell.dataset, "variant": cell.variant, "seed": cell.seed}
-    eval_frame = pd.DataFrame([{**ids, **r} for r in eval_rows])
-    train_frame = pd.DataFrame(train_rows)
+    eval_frame = pd.DataFrame([{**ids, **r} for r in progress["eval_rows"]])
+    train_frame = pd.DataFrame(progress["train_rows"])
     meta = {"cell": ids, "hyperparameters": hp, "config_hash": config_hash, **io.provenance()}
     io.save_bytes(out_dir / "params.msgpack", flax.serialization.to_bytes(jax.device_get(state.params)))
     io.save_parquet(out_dir / "train.parquet", train_frame, meta)
     io.save_parquet(out_dir / "eval.parquet", eval_frame, meta)
     run = {**meta, "dataset_path": str(Path(dataset_path).resolve()),
            "final_success": final_success(eval_frame, hp["final_evals"]),
-           "wall_time_s": time.perf_counter() - start, "compile_time_s": compile_time, "train_time_s": train_time, "eval_time_s": eval_time,
-           "train_steps_per_s": hp["train_steps"] / train_time, "finished": io.utc_now()}
+           "wall_time_s": time.perf_counter() - start, "compile_time_s": compile_time, "train_time_s": progress["train_time"],
+           "eval_time_s": progress["eval_time"], "resumed_from_step": done_steps or None,
+           "train_steps_per_s": (hp["train_steps"] - done_steps) / max(progress["train_time"], 1e-9),
+           "finished": io.utc_now()}
     io.save_json(out_dir / "run.json", run)
+    checkpoint.unlink(missing_ok=True)  # the run is complete: params.msgpack holds the final state
     return run

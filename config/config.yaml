@@ -30,3 +30,10 @@ overrides:
     value_hidden_dims: [256, 256]
     actor_hidden_dims: [256, 256]
     eval_episodes: 10
+figures:                  # the paper's figures at this scale (provisional sweep sizes, issue 10)
+  fig1: {method: gcivl, datasets: [pointmaze-large-navigate-v0, pointmaze-large-stitch-v0], alphas: [0.1, 0.5, 0.9, 1.0]}
+  fig3: {dataset: pointmaze-giant-stitch-v0, variant: alpha0.7, methods: [gcivl, cgcivl], seed: 0, task: 1}
+  fig4: {datasets: [pointmaze-large-navigate-v0, pointmaze-large-stitch-v0], alphas: [0.1, 0.5, 0.9, 1.0]}
+  fig5: {datasets: [pointmaze-large-navigate-v0, pointmaze-large-stitch-v0], etas: [0.0, 0.01, 1.0]}
+  fig6: {datasets: [pointmaze-large-navigate-v0, pointmaze-giant-navigate-v0, pointmaze-large-stitch-v0,
+                    pointmaze-giant-stitch-v0]}

@@ -47,3 +47,15 @@ eval:
   tasks: [1, 2, 3, 4, 5]
   final_evals: 3
 overrides: {}
+figures:
+  # Fig. 1: GCIVL on pointmaze-large navigate / stitch over alpha; Fig. 3: pointmaze-giant-stitch at
+  # alpha 0.7 (the paper's caption); Figs. 4, 5: one navigate and one stitch maze (the paper names
+  # neither; pointmaze-large as in Fig. 1); Fig. 6: the four mazes of its caption. Sweep values: those the
+  # text names (alpha 0.7, 0.9, 1.0; eta 0.0, 1.0) plus an even spread.
+  fig1: {method: gcivl, datasets: [pointmaze-large-navigate-v0, pointmaze-large-stitch-v0],
+         alphas: [0.0, 0.1, 0.3, 0.5, 0.7, 0.9, 1.0]}
+  fig3: {dataset: pointmaze-giant-stitch-v0, variant: alpha0.7, methods: [gcivl, cgcivl], seed: 0, task: 1}
+  fig4: {datasets: [pointmaze-large-navigate-v0, pointmaze-large-stitch-v0], alphas: [0.1, 0.3, 0.5, 0.7, 0.9, 1.0]}
+  fig5: {datasets: [pointmaze-large-navigate-v0, pointmaze-large-stitch-v0], etas: [0.0, 0.001, 0.01, 0.1, 1.0]}
+  fig6: {datasets: [pointmaze-large-navigate-v0, pointmaze-giant-navigate-v0, pointmaze-large-stitch-v0,
+                    pointmaze-giant-stitch-v0]}

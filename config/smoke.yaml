@@ -10,7 +10,7 @@ data:
   seed: 0
 run:
   log_interval: 250
-  eval_interval: 500
+  eval_interval: 250       # two points per learning curve
   train_threads: 1
   progress: true
 eval:
@@ -24,3 +24,11 @@ overrides:
     actor_hidden_dims: [64, 64]
     latent_dim: 64          # QRL's and CRL's latent (512 at paper scale)
     eval_episodes: 2
+figures:                  # the figures' sweeps, shrunk to the smoke datasets and one seed
+  seeds: [0]
+  fig1: {method: gcivl, datasets: [pointmaze-medium-stitch-v0], alphas: [0.5, 1.0]}
+  fig3: {dataset: pointmaze-medium-stitch-v0, variant: default, methods: [gcivl, cgcivl], seed: 0, task: 1,
+         points_per_cell: 2}
+  fig4: {datasets: [pointmaze-medium-stitch-v0], alphas: [0.5, 1.0]}
+  fig5: {datasets: [pointmaze-medium-stitch-v0], etas: [0.0, 0.1]}
+  fig6: {datasets: [pointmaze-medium-navigate-v0, pointmaze-medium-stitch-v0]}

@@ -53,8 +53,13 @@ def test_bad_config_stops_before_any_job(workdir):
 
 
 def test_smoke_workflow_end_to_end(workdir):
-    snakemake(workdir, "--cores", "2", "--configfile", "config/smoke.yaml", "table1")
+    snakemake(workdir, "--cores", "2", "--configfile", "config/smoke.yaml", "--", "all")
     figs = workdir / "paper_figs" / "smoke"
+    for fig in ("fig1", "fig3", "fig4", "fig5", "fig6"):
+        for ext in ("png", "pdf"):
+            assert (figs / f"{fig}.{ext}").stat().st_size > 10_000, f"{fig}.{ext}"
+    iqm = pd.read_csv(figs / "table1_iqm.csv")
+    assert (iqm.n_runs == 4).all() and iqm.iqm.between(0, 100).all()
     table = pd.read_csv(figs / "table1.csv")
     ran = table[table.status == "run"]
     assert set(ran.method) == {"gcbc", "gcivl", "gciql", "qrl", "crl", "hiql", "cgcivl"}
@@ -65,7 +70,8 @@ def test_smoke_workflow_end_to_end(workdir):
 
     run_dir = workdir / "results" / "smoke" / "runs" / "gcivl" / "pointmaze-medium-stitch-v0" / "default" / "seed1"
     evals = pd.read_parquet(run_dir / "eval.parquet")
-    assert len(evals) == 1 * 5 * 2  # evaluations x tasks x episodes
+    assert len(evals) == 2 * 5 * 2  # evaluations x tasks x episodes
+    assert sorted(evals.step.unique()) == [250, 500]
     assert set(evals.columns) >= {"method", "dataset", "variant", "seed", "step", "task_id", "episode",
                                   "success", "episode_length"}
     run = json.loads((run_dir / "run.json").read_text())

@@ -20,7 +20,9 @@ rule train:
     threads: config["run"]["train_threads"]
     resources:
         mem_mb=6000,
-        runtime=24 * 60,
+        # Minutes: 12 h per million steps (a generous GPU budget; the paper's 1M-step runs take a few hours on
+        # one GPU), at least 1 h. On 2 CPU cores no limit applies.
+        runtime=lambda w: max(60, int(12 * 60 * C.resolve(config, cell_of(w))["train_steps"] / 1e6)),
         gpu=0,
     script:
         "../scripts/train.py"

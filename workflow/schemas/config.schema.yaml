@@ -102,6 +102,13 @@ properties:
         description: gradient steps between evaluations; a multiple of log_interval
         type: integer
         minimum: 1
+      checkpoint_interval:
+        description: >
+          gradient steps between training checkpoints (a multiple of log_interval; null: at every
+          evaluation); a job killed and started again resumes from its last checkpoint
+        type: [integer, "null"]
+        minimum: 1
+        default: null
       train_threads:
         description: CPU threads per training job (XLA intra-op threads)
         type: integer
@@ -149,6 +156,71 @@ properties:
       crl: {$ref: "#/$defs/hyperparameters"}
       hiql: {$ref: "#/$defs/hyperparameters"}
       cgcivl: {$ref: "#/$defs/hyperparameters"}
+  restrict:
+    description: >
+      run only the cells of these methods, datasets, variants and seeds (each optional), e.g.
+      `--config restrict="{methods: [gcivl], seeds: [0]}"`; tables mark the rest "not run"
+    type: [object, "null"]
+    additionalProperties: false
+    default: null
+    properties:
+      methods: {type: array, minItems: 1, items: {type: string}}
+      datasets: {type: array, minItems: 1, items: {type: string}}
+      variants: {type: array, minItems: 1, items: {type: string}}
+      seeds: {type: array, minItems: 1, items: {type: [integer, string]}}
+  figures:
+    description: >
+      the sweeps behind the paper's figures (each figure's training cells are planned by its rule);
+      `seeds` defaults to the config's seeds
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      seeds: {type: array, minItems: 1, uniqueItems: true, items: {type: integer, minimum: 0}}
+      fig1:
+        description: success vs alpha (Eq. 4) of one method
+        type: object
+        additionalProperties: false
+        required: [method, datasets, alphas]
+        properties:
+          method: {enum: [gcivl, hiql, cgcivl]}
+          datasets: {$ref: "#/$defs/datasets"}
+          alphas: {$ref: "#/$defs/probabilities"}
+      fig3:
+        description: value heatmaps with policy arrows over a point maze, for one goal
+        type: object
+        additionalProperties: false
+        required: [dataset, variant, methods, seed, task]
+        properties:
+          dataset: {type: string, pattern: "^pointmaze-"}
+          variant: {type: string, minLength: 1}
+          methods: {type: array, minItems: 1, items: {enum: [gcivl, gciql, qrl, crl, hiql, cgcivl]}}
+          seed: {type: integer, minimum: 0}
+          task: {type: integer, minimum: 1, maximum: 5}
+          points_per_cell: {type: integer, minimum: 1, default: 4}
+      fig4:
+        description: CGCIVL learning curves for several alpha
+        type: object
+        additionalProperties: false
+        required: [datasets, alphas]
+        properties:
+          datasets: {$ref: "#/$defs/datasets"}
+          alphas: {$ref: "#/$defs/probabilities"}
+      fig5:
+        description: CGCIVL learning curves for several penalty coefficients eta
+        type: object
+        additionalProperties: false
+        required: [datasets, etas]
+        properties:
+          datasets: {$ref: "#/$defs/datasets"}
+          etas: {type: array, minItems: 1, uniqueItems: true, items: {type: number, minimum: 0}}
+      fig6:
+        description: CGCIVL vs w/o HF vs w/o QD learning curves
+        type: object
+        additionalProperties: false
+        required: [datasets]
+        properties:
+          datasets: {$ref: "#/$defs/datasets"}
   experts:
     description: >
       overrides of the low-level SAC experts' settings (config/experts.yaml) per kind, for the ant and
@@ -160,6 +232,16 @@ properties:
       ant: {$ref: "#/$defs/expert"}
       humanoid: {$ref: "#/$defs/expert"}
 $defs:
+  datasets:
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {type: string, pattern: "-v0$"}
+  probabilities:
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {type: number, minimum: 0, maximum: 1}
   expert:
     type: object
     additionalProperties: false

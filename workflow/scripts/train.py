@@ -12,5 +12,7 @@ from cgcivl.train import train_cell  # noqa: E402
 w = snakemake.wildcards
 cell = C.Cell(w.method, w.dataset, w.variant, int(w.seed))
 hp = dict(snakemake.params.hp)
+# The checkpoint interval is read from the config, not a param: changing it must not re-run finished cells.
 train_cell(cell, hp, snakemake.input.dataset, Path(snakemake.output.eval).parent,
-           config_hash=C.digest(hp), show_progress=snakemake.params.progress)
+           config_hash=C.digest(hp), show_progress=snakemake.params.progress,
+           checkpoint_interval=snakemake.config["run"].get("checkpoint_interval"))

@@ -1,0 +1,171 @@
+"""Figures 1, 3, 4, 5 and 6 of the paper, rendered only from Parquet that runs wrote.
+
+Learning curves are per-run success (%) at every evaluation (tasks weighted equally), drawn as the mean
+over seeds with a shaded 95% bootstrap interval over seeds (seaborn, fixed bootstrap seed). Fig. 1 plots
+each run's final success (the config's `final_evals`) against alpha with the same interval.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")  # headless: files only
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+import seaborn as sns  # noqa: E402
+
+from cgcivl import io  # noqa: E402
+from cgcivl.results import final_successes, load_evals  # noqa: E402
+
+INTERVAL = dict(errorbar=("ci", 95), n_boot=1000, seed=0)
+ABLATION_STYLE = {  # Fig. 6's colours as in the paper: full (blue), w/o HF (green), w/o QD (red)
+    "default": ("CGCIVL", "tab:blue"), "nohf": ("CGCIVL (w/o HF)", "tab:green"),
+    "noqd": ("CGCIVL (w/o QD)", "tab:red")}
+
+
+def learning_curves(evals: pd.DataFrame) -> pd.DataFrame:
+    """One row per (run, evaluation step): success in percent, tasks weighted equally."""
+    keys = ["method", "dataset", "variant", "seed", "step"]
+    per_task = evals.groupby(keys + ["task_id"])["success"].mean()
+    return (100.0 * per_task.groupby(keys).mean()).rename("success").reset_index()
+
+
+def variant_value(variant: str, prefix: str) -> float:
+    """'alpha0.5' -> 0.5 (the sweep value a variant names)."""
+    for token in variant.split("_"):
+        if token.startswith(prefix):
+            return float(token[len(prefix):])
+    raise ValueError(f"variant {variant!r} has no {prefix} value")
+
+
+def short_name(dataset: str) -> str:
+    return dataset.removesuffix("-v0")
+
+
+def save_figure(fig, out_prefix) -> list[Path]:
+    """`<out_prefix>.png` and `.pdf`, each written atomically."""
+    out = []
+    for ext in ("png", "pdf"):
+        path = Path(f"{out_prefix}.{ext}")
+        with io.atomic_path(path) as tmp:
+            fig.savefig(tmp, format=ext, dpi=150, bbox_inches="tight")
+        out.append(path)
+    plt.close(fig)
+    return out
+
+
+def _panels(n: int, width: float = 4.2, height: float = 3.5, sharey: bool = True):
+    fig, axes = plt.subplots(1, n, figsize=(width * n, height), squeeze=False, sharey=sharey,
+                             layout="constrained")
+    return fig, axes[0]
+
+
+def _seeds(n: int) -> str:
+    return f"{n} seed{'s' if n != 1 else ''}"
+
+
+def _check_runs(frame: pd.DataFrame, datasets, what: str) -> None:
+    missing = [d for d in datasets if d not in set(frame["dataset"])]
+    if missing:
+        raise ValueError(f"{what}: no runs for {missing}")
+
+
+def fig1(eval_paths, spec: dict, final_evals: int, out_prefix, scale: str) -> list[Path]:
+    """Success vs alpha of one method (GCIVL in the paper), a panel per dataset."""
+    runs = final_successes(load_evals(eval_paths), final_evals)
+    _check_runs(runs, spec["datasets"], "fig1")
+    runs["alpha"] = [variant_value(v, "alpha") for v in runs["variant"]]
+    sns.set_theme(style="whitegrid")
+    fig, axes = _panels(len(spec["datasets"]))
+    for ax, dataset in zip(axes, spec["datasets"]):
+        sns.lineplot(data=runs[runs.dataset == dataset], x="alpha", y="success", marker="o", ax=ax, **INTERVAL)
+        ax.set(title=short_name(dataset), xlabel=r"$\alpha$ (share of in-trajectory goals, Eq. 4)",
+               ylabel="success rate (%)", ylim=(-2, 102), xlim=(-0.05, 1.05))
+    fig.suptitle(f"Fig. 1: {spec['method'].upper()} under varying $\\alpha$ ({scale} scale, "
+                 f"{_seeds(runs.seed.nunique())}, 95% CI)")
+    return save_figure(fig, out_prefix)
+
+
+def curves_figure(eval_paths, datasets, hue_of, title: str, out_prefix, palette=None, labels=None) -> list[Path]:
+    """Learning curves, a panel per dataset; `hue_of(variant)` names each run's curve."""
+    curves = learning_curves(load_evals(eval_paths))
+    _check_runs(curves, datasets, title)
+    curves["curve"] = [hue_of(v) for v in curves["variant"]]
+    order = list(dict.fromkeys(labels or sorted(curves["curve"].unique(), key=_natural)))
+    sns.set_theme(style="whitegrid")
+    fig, axes = _panels(len(datasets))
+    for ax, dataset in zip(axes, datasets):
+        sns.lineplot(data=curves[curves.dataset == dataset], x="step", y="success", hue="curve",
+                     hue_order=order, palette=palette, ax=ax, **INTERVAL)
+        ax.set(title=short_name(dataset), xlabel="gradient steps", ylabel="success rate (%)", ylim=(-2, 102))
+        ax.legend(title=None, fontsize="small")
+    fig.suptitle(f"{title} ({_seeds(curves.seed.nunique())}, shaded: 95% CI)")
+    return save_figure(fig, out_prefix)
+
+
+def _natural(label: str):
+    try:
+        return float(label.split("=")[-1])
+    except ValueError:
+        return float("inf")
+
+
+def fig4(eval_paths, spec, out_prefix, scale: str) -> list[Path]:
+    return curves_figure(eval_paths, spec["datasets"], lambda v: f"α={variant_value(v, 'alpha'):g}",
+                         f"Fig. 4: CGCIVL under varying α ({scale} scale)", out_prefix)
+
+
+def fig5(eval_paths, spec, out_prefix, scale: str) -> list[Path]:
+    return curves_figure(eval_paths, spec["datasets"], lambda v: f"η={variant_value(v, 'eta'):g}",
+                         f"Fig. 5: CGCIVL under varying η ({scale} scale)", out_prefix)
+
+
+def fig6(eval_paths, spec, out_prefix, scale: str) -> list[Path]:
+    labels = [label for label, _ in ABLATION_STYLE.values()]
+    palette = {label: colour for label, colour in ABLATION_STYLE.values()}
+    return curves_figure(eval_paths, spec["datasets"], lambda v: ABLATION_STYLE[v][0],
+                         f"Fig. 6: ablations of CGCIVL ({scale} scale)", out_prefix, palette, labels)
+
+
+def fig3(value_map_paths, out_prefix, scale: str) -> list[Path]:
+    """Value heatmaps over the maze with the policy's actions, one panel per method, one goal."""
+    maps = [(pd.read_parquet(p), io.parquet_metadata(p)) for p in value_map_paths]
+    sns.set_theme(style="white")
+    fig, axes = _panels(len(maps), width=5.2, height=4.6, sharey=False)
+    for ax, (frame, meta) in zip(axes, maps):
+        draw_walls(ax, meta["maze"])
+        spacing = np.min(np.diff(np.unique(frame["x"]))) if frame["x"].nunique() > 1 else 1.0
+        points = ax.scatter(frame["x"], frame["y"], c=frame["value"], cmap="jet", marker="s",
+                            s=_marker_area(ax, fig, spacing), linewidths=0)
+        ax.quiver(frame["x"], frame["y"], frame["action_x"], frame["action_y"], angles="xy",
+                  scale_units="xy", scale=1.6 / spacing, width=0.003, color="black", alpha=0.7)
+        ax.plot(*meta["goal_xy"], marker="*", color="red", markersize=18, markeredgecolor="white")
+        fig.colorbar(points, ax=ax, fraction=0.046, pad=0.02, label=meta["value_name"])
+        cell = meta["cell"]
+        ax.set(title=f"{cell['method'].upper()} ({cell['variant']}, seed {cell['seed']})", xticks=[], yticks=[])
+        ax.set_aspect("equal")
+    cell = maps[0][1]["cell"]
+    fig.suptitle(f"Fig. 3: estimated values on {short_name(cell['dataset'])}, task {maps[0][1]['task_id']} "
+                 f"goal (red star); arrows: policy actions ({scale} scale)")
+    return save_figure(fig, out_prefix)
+
+
+def draw_walls(ax, maze: dict) -> None:
+    grid = np.asarray(maze["maze_map"])
+    unit, ox, oy = maze["unit"], maze["offset_x"], maze["offset_y"]
+    rows, cols = grid.shape
+    extent = (-ox - unit / 2, (cols - 1) * unit - ox + unit / 2, -oy - unit / 2, (rows - 1) * unit - oy + unit / 2)
+    ax.imshow(np.where(grid == 1, 1.0, np.nan), origin="lower", extent=extent, cmap="Greys", vmin=0, vmax=1.2,
+              interpolation="nearest")
+    ax.set_xlim(extent[:2])
+    ax.set_ylim(extent[2:])
+
+
+def _marker_area(ax, fig, spacing: float) -> float:
+    """Marker area (points^2) that makes square markers tile a grid of `spacing` in data units."""
+    fig.canvas.draw()
+    x0, x1 = ax.get_xlim()
+    width_pt = ax.get_window_extent().width * 72.0 / fig.dpi
+    return (spacing / (x1 - x0) * width_pt) ** 2 * 1.05

@@ -1,0 +1,94 @@
+"""Faults never turn into wrong numbers: kill -9 mid-training or mid-collection, a failed write, divergence."""
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
+import pandas as pd
+import pytest
+
+from cgcivl import io
+from cgcivl import train as T
+from conftest import REPO
+from test_train import CELL, OUTPUTS, tiny_hp
+
+
+def long_hp():
+    return {**tiny_hp(), "train_steps": 400, "eval_interval": 200}
+
+
+def _spawn(code: str) -> subprocess.Popen:
+    env = {**os.environ, "XLA_FLAGS": "--xla_cpu_multi_thread_eigen=false intra_op_parallelism_threads=1"}
+    return subprocess.Popen([sys.executable, "-c", textwrap.dedent(code)], cwd=REPO, env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+
+
+def _wait_for(path, proc, timeout=300):
+    start = time.time()
+    while not path.exists():
+        if proc.poll() is not None:
+            raise AssertionError(f"process ended before {path} appeared: {proc.stderr.read().decode()[-2000:]}")
+        if time.time() - start > timeout:
+            raise AssertionError(f"{path} did not appear in {timeout}s")
+        time.sleep(0.05)
+
+
+def test_kill_9_during_training_then_resume_equals_uninterrupted(tiny_pointmaze, tmp_path):
+    full, killed = tmp_path / "full", tmp_path / "killed"
+    T.train_cell(CELL, long_hp(), tiny_pointmaze[0], full, show_progress=False, checkpoint_interval=50)
+    proc = _spawn(f"""
+        from cgcivl import train as T
+        from test_faults import long_hp
+        from test_train import CELL
+        T.train_cell(CELL, long_hp(), {str(tiny_pointmaze[0])!r}, {str(killed)!r}, show_progress=False,
+                     checkpoint_interval=50)
+    """.replace("from test_faults", "import sys; sys.path.insert(0, 'tests')\n        from test_faults"))
+    _wait_for(killed / T.CHECKPOINT, proc)
+    time.sleep(0.5)  # let it train past the checkpoint: the work after it is lost and redone
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    assert not (killed / "eval.parquet").exists() and not (killed / "run.json").exists()
+    T.train_cell(CELL, long_hp(), tiny_pointmaze[0], killed, show_progress=False, checkpoint_interval=50)
+    import json
+    assert json.loads((killed / "run.json").read_text())["resumed_from_step"] >= 50
+    for name in OUTPUTS:
+        assert (killed / name).read_bytes() == (full / name).read_bytes(), name
+
+
+def test_kill_9_during_collection_leaves_no_dataset(tmp_path):
+    target = tmp_path / "pointmaze-medium-navigate-v0.npz"
+    proto = {"dataset": "pointmaze-medium-navigate-v0", "env_name": "pointmaze-medium-v0", "generator": "locomaze",
+             "dataset_type": "navigate", "num_train_episodes": 200, "num_val_episodes": 20, "max_episode_steps": 1001,
+             "action_noise": 0.5, "behavior_policy": "none", "seed": 0}
+    proc = _spawn(f"""
+        from cgcivl.data.generate import generate
+        generate({proto!r}, {str(target)!r}, show_progress=False)
+    """)
+    time.sleep(4.0)  # mid-collection (200k steps take ~30 s)
+    assert proc.poll() is None, "collection finished before it could be killed"
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    leftovers = sorted(p.name for p in tmp_path.iterdir())
+    assert not target.exists() and not (tmp_path / (target.name + ".json")).exists(), leftovers
+
+
+def test_failed_write_leaves_neither_file_nor_temp(tmp_path, monkeypatch):
+    import pyarrow.parquet as pq
+
+    def write_half_then_fail(table, where, **kw):
+        with open(where, "wb") as f:
+            f.write(b"PAR1 half")
+        raise OSError("disk full")
+    monkeypatch.setattr(pq, "write_table", write_half_then_fail)
+    with pytest.raises(OSError, match="disk full"):
+        io.save_parquet(tmp_path / "eval.parquet", pd.DataFrame({"a": [1]}))
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_divergence_stops_with_step_and_loss_and_writes_no_result(tiny_pointmaze, tmp_path):
+    hp = {**tiny_hp(), "lr": 1e30}
+    with pytest.raises(T.DivergenceError, match=r"diverged at step \d+: (loss '\w+'|a parameter)"):
+        T.train_cell(CELL, hp, tiny_pointmaze[0], tmp_path, show_progress=False)
+    assert not any((tmp_path / n).exists() for n in ("eval.parquet", "train.parquet", "run.json", "params.msgpack"))

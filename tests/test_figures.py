@@ -1,0 +1,75 @@
+"""Figures from synthetic Parquet with known values (the smoke workflow renders them from real runs)."""
+import numpy as np
+import pandas as pd
+import pytest
+
+from cgcivl import io
+from cgcivl.report import figures
+from test_table1 import synthetic_run
+
+
+def test_learning_curves_weigh_tasks_equally():
+    evals = pd.DataFrame({"method": "gcivl", "dataset": "d", "variant": "default", "seed": 0, "step": 10,
+                          "task_id": [1, 1, 1, 1, 2], "episode": [0, 1, 2, 3, 0],
+                          "success": [1.0, 0.0, 0.0, 0.0, 1.0], "episode_length": 5})
+    curves = figures.learning_curves(evals)
+    assert curves["success"].tolist() == [pytest.approx(100 * (0.25 + 1.0) / 2)]
+
+
+def test_variant_values():
+    assert figures.variant_value("alpha0.5", "alpha") == 0.5
+    assert figures.variant_value("noqd_eta0.01", "eta") == 0.01
+    with pytest.raises(ValueError, match="no alpha"):
+        figures.variant_value("default", "alpha")
+
+
+def _sweep(tmp_path, method, variants, datasets, seeds=(0, 1)):
+    paths = []
+    for ds in datasets:
+        for i, v in enumerate(variants):
+            for s in seeds:
+                rate = min(1.0, 0.2 * i + 0.1 * s)
+                paths.append(synthetic_run(tmp_path, method, ds, s, {100: [rate / 2] * 5, 200: [rate] * 5},
+                                           variant=v))
+    return paths
+
+
+DATASETS = ["pointmaze-medium-navigate-v0", "pointmaze-medium-stitch-v0"]
+
+
+@pytest.mark.parametrize("fig, method, variants, spec", [
+    ("fig1", "gcivl", ["alpha0.1", "alpha0.5", "alpha1"], {"method": "gcivl", "alphas": [0.1, 0.5, 1.0]}),
+    ("fig4", "cgcivl", ["alpha0.5", "alpha0.9"], {"alphas": [0.5, 0.9]}),
+    ("fig5", "cgcivl", ["eta0", "eta0.01", "eta1"], {"etas": [0.0, 0.01, 1.0]}),
+    ("fig6", "cgcivl", ["default", "nohf", "noqd"], {}),
+])
+def test_curve_figures_render(tmp_path, fig, method, variants, spec):
+    paths = _sweep(tmp_path / "runs", method, variants, DATASETS)
+    spec = {**spec, "datasets": DATASETS}
+    args = (paths, spec, 1) if fig == "fig1" else (paths, spec)
+    out = getattr(figures, fig)(*args, out_prefix=tmp_path / fig, scale="test")
+    assert [p.suffix for p in out] == [".png", ".pdf"]
+    assert all(p.stat().st_size > 5000 for p in out)
+
+
+def test_figure_refuses_missing_datasets(tmp_path):
+    paths = _sweep(tmp_path / "runs", "cgcivl", ["default", "nohf", "noqd"], DATASETS[:1])
+    with pytest.raises(ValueError, match="no runs for"):
+        figures.fig6(paths, {"datasets": DATASETS}, tmp_path / "fig6", "test")
+    assert not (tmp_path / "fig6.png").exists()
+
+
+def test_fig3_from_value_maps(tmp_path):
+    maze = {"maze_map": [[1, 1, 1, 1], [1, 0, 0, 1], [1, 0, 1, 1], [1, 1, 1, 1]], "unit": 4.0,
+            "offset_x": 4.0, "offset_y": 4.0}
+    paths = []
+    for method in ("gcivl", "cgcivl"):
+        xs, ys = np.meshgrid(np.linspace(-1, 5, 4), np.linspace(-1, 1, 2))
+        frame = pd.DataFrame({"x": xs.ravel(), "y": ys.ravel(), "value": -np.hypot(xs, ys).ravel(),
+                              "action_x": 1.0, "action_y": 0.0})
+        meta = {"cell": {"method": method, "dataset": "pointmaze-medium-stitch-v0", "variant": "default", "seed": 0},
+                "task_id": 1, "value_name": "V", "goal_xy": [0.0, 0.0], "maze": maze}
+        paths.append(tmp_path / f"{method}.parquet")
+        io.save_parquet(paths[-1], frame, meta)
+    out = figures.fig3(paths, tmp_path / "fig3", "test")
+    assert all(p.stat().st_size > 5000 for p in out)

@@ -1,0 +1,115 @@
+"""workflow/profiles/slurm for real: a single-node SLURM (Debian's slurm-wlm with munge), started by this
+test, runs a restricted smoke config through snakemake-executor-plugin-slurm.
+
+The node has no GPUs, so the command line sets the GPU rules' `gpu` resource to 0; everything else is the
+profile as shipped (its `cpu` and `gpu` partitions both exist on the test node). Needs root and the
+slurm-wlm and munge packages (.ci/run installs them); skipped, saying so, where they are missing.
+"""
+import os
+import shutil
+import socket
+import subprocess
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from test_workflow import SNAKEMAKE, TRACKED, REPO
+
+pytestmark = pytest.mark.skipif(
+    shutil.which("slurmctld") is None or shutil.which("munged") is None or os.geteuid() != 0,
+    reason="needs root and Debian's slurm-wlm and munge (apt-get install slurm-wlm munge)")
+
+SLURM_CONF = """\
+ClusterName=cgcivltest
+SlurmctldHost={host}
+SlurmUser=root
+SlurmdUser=root
+AuthType=auth/munge
+StateSaveLocation={d}/state
+SlurmdSpoolDir={d}/spool
+SlurmctldPidFile={d}/slurmctld.pid
+SlurmdPidFile={d}/slurmd.pid
+SlurmctldLogFile={d}/slurmctld.log
+SlurmdLogFile={d}/slurmd.log
+ProctrackType=proctrack/linuxproc
+TaskPlugin=task/none
+SelectType=select/cons_tres
+SelectTypeParameters=CR_Core_Memory
+ReturnToService=2
+JobAcctGatherType=jobacct_gather/none
+AccountingStorageType=accounting_storage/none
+MinJobAge=600
+MpiDefault=none
+SlurmctldPort=16817
+SlurmdPort=16818
+NodeName={host} CPUs={cpus} RealMemory={mem} State=UNKNOWN
+PartitionName=cpu Nodes={host} Default=YES MaxTime=INFINITE State=UP
+PartitionName=gpu Nodes={host} MaxTime=INFINITE State=UP
+"""
+
+
+def _mem_mb() -> int:
+    with open("/proc/meminfo") as f:
+        total_kb = int(next(line for line in f if line.startswith("MemTotal")).split()[1])
+    return int(total_kb / 1024 * 0.8)
+
+
+def _munge_works() -> bool:
+    enc = subprocess.run(["munge", "-n"], capture_output=True)
+    return enc.returncode == 0 and subprocess.run(["unmunge"], input=enc.stdout, capture_output=True).returncode == 0
+
+
+@pytest.fixture(scope="module")
+def local_slurm(tmp_path_factory):
+    d = tmp_path_factory.mktemp("slurm")
+    (d / "state").mkdir()
+    (d / "spool").mkdir()
+    host = socket.gethostname().split(".")[0]
+    # srun inside a job step reads the default path (the job's environment does not carry SLURM_CONF), so
+    # the test's config goes there, and only where no config exists: a real cluster's is never touched.
+    conf = Path("/etc/slurm/slurm.conf")
+    if conf.exists():
+        pytest.skip(f"{conf} exists: not starting a test cluster over a configured SLURM")
+    conf.parent.mkdir(parents=True, exist_ok=True)
+    conf.write_text(SLURM_CONF.format(host=host, d=d, cpus=os.cpu_count(), mem=_mem_mb()))
+    if not _munge_works():
+        os.makedirs("/run/munge", exist_ok=True)
+        subprocess.run(["munged", "--force"], check=True)
+    env = {**os.environ, "SLURM_CONF": str(conf)}
+    subprocess.run(["slurmctld", "-f", str(conf)], check=True, env=env)
+    subprocess.run(["slurmd", "-f", str(conf)], check=True, env=env)
+    for _ in range(60):
+        state = subprocess.run(["sinfo", "-h", "-o", "%T"], capture_output=True, text=True, env=env).stdout
+        if "idle" in state:
+            break
+        time.sleep(1)
+    else:
+        pytest.fail(f"local SLURM did not come up: {(d / 'slurmctld.log').read_text()[-2000:]}")
+    try:
+        yield env
+    finally:
+        subprocess.run(["scontrol", "shutdown"], env=env)
+        subprocess.run(["pkill", "-f", f"slurmd -f {conf}"])
+        conf.unlink()
+
+
+def test_slurm_profile_runs_a_restricted_smoke_config(local_slurm, tmp_path):
+    for name in TRACKED:
+        src = REPO / name
+        (shutil.copytree if src.is_dir() else shutil.copy)(src, tmp_path / name)
+    restrict = "restrict={methods: [gcivl], seeds: [0], datasets: [pointmaze-medium-stitch-v0]}"
+    cmd = [*SNAKEMAKE, "--profile", "workflow/profiles/slurm", "--configfile", "config/smoke.yaml",
+           "--config", restrict, "--set-resources", "train:gpu=0", "expert:gpu=0",
+           "--slurm-status-command", "squeue", "--slurm-init-seconds-before-status-checks", "5",
+           "--slurm-keep-successful-logs", "--", "table1"]
+    proc = subprocess.run(cmd, cwd=tmp_path, env=local_slurm, capture_output=True, text=True, timeout=1200)
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-5000:]
+    table = pd.read_csv(tmp_path / "paper_figs" / "smoke" / "table1.csv")
+    ran = table[table.status == "run"]
+    assert set(zip(ran.method, ran.dataset)) == {("gcivl", "pointmaze-medium-stitch-v0")}
+    # The jobs really went through SLURM: the plugin keeps one log per SLURM job.
+    logs = list((tmp_path / ".snakemake" / "slurm_logs").rglob("*.log"))
+    rules = {part for p in logs for part in p.relative_to(tmp_path / ".snakemake" / "slurm_logs").parts[:1]}
+    assert rules >= {"rule_dataset", "rule_train", "rule_table1"}, logs

@@ -1,0 +1,65 @@
+# The paper's figures. Each figure rule asks for the training cells of its sweep (config `figures`), so
+# `snakemake fig4` trains what Fig. 4 needs and nothing else; rendering reads only their Parquet.
+
+
+def figure_evals(fig):
+    return lambda w: [f"{RESULTS}/{cell.run_dir}/eval.parquet" for cell in C.figure_cells(config, fig)]
+
+
+def figure_outputs(fig):
+    return multiext(f"{FIGS}/{fig}", ".png", ".pdf")
+
+
+for _fig in ("fig1", "fig4", "fig5", "fig6"):
+
+    rule:
+        name:
+            _fig
+        input:
+            evals=figure_evals(_fig),
+        output:
+            figure_outputs(_fig),
+        params:
+            fig=_fig,
+            spec=lambda w, fig=_fig: C.figure_spec(config, fig),
+            final_evals=config["eval"]["final_evals"],
+            scale=NAME,
+        threads: 1
+        resources:
+            mem_mb=2000,
+            runtime=10,
+        script:
+            "../scripts/figure.py"
+
+
+rule value_map:
+    input:
+        run=f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/run.json",
+        params=f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/params.msgpack",
+    output:
+        f"{RESULTS}/value_maps/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/task{{task}}.parquet",
+    params:
+        points_per_cell=lambda w: C.figure_spec(config, "fig3").get("points_per_cell", 4),
+    threads: 1
+    resources:
+        mem_mb=3000,
+        runtime=10,
+    script:
+        "../scripts/value_map.py"
+
+
+rule fig3:
+    input:
+        maps=lambda w: [f"{RESULTS}/value_maps/{c.method}/{c.dataset}/{c.variant}/seed{c.seed}/"
+                        f"task{C.figure_spec(config, 'fig3')['task']}.parquet" for c in C.figure_cells(config, "fig3")],
+    output:
+        figure_outputs("fig3"),
+    params:
+        fig="fig3",
+        scale=NAME,
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
+    script:
+        "../scripts/figure.py"

@@ -1,0 +1,13 @@
+# rules fig1, fig3, fig4, fig5, fig6: render one figure from Parquet (logic in cgcivl.report.figures).
+from pathlib import Path
+
+from cgcivl.report import figures
+
+fig, p = snakemake.params.fig, snakemake.params  # noqa: F821
+out_prefix = Path(snakemake.output[0]).with_suffix("")  # noqa: F821
+if fig == "fig3":
+    figures.fig3(snakemake.input.maps, out_prefix, p.scale)  # noqa: F821
+elif fig == "fig1":
+    figures.fig1(snakemake.input.evals, p.spec, p.final_evals, out_prefix, p.scale)  # noqa: F821
+else:
+    getattr(figures, fig)(snakemake.input.evals, p.spec, out_prefix, p.scale)  # noqa: F821
