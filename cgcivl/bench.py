@@ -332,7 +332,44 @@ def bench_eval(episodes: int = 50, size: str = "paper") -> list[dict]:
     return records
 
 
-GROUPS = ("matmul", "iqe", "agents", "host", "cgcivl", "eval", "generation")
+MEMORY_PROBE = """
+import resource, sys, functools, jax, numpy as np
+from cgcivl import bench, sampling
+kind, method, n, ob_dim, act_dim = sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5])
+rng = np.random.default_rng(0)
+raw = {"observations": rng.standard_normal((n, ob_dim), dtype=np.float32), "actions": rng.uniform(-1, 1, (n, act_dim)).astype(np.float32),
+       "terminals": np.zeros(n, np.float32)}
+raw["terminals"][1000::1001] = 1.0
+raw["terminals"][-1] = 1.0
+raw["next_observations"] = raw["observations"]
+data = sampling.from_ogbench(raw)
+del raw
+if kind == "train":
+    from cgcivl.train import train_chunk
+    hp, agent, spec, state = bench.setup_agent(method, "paper", data)
+    chunk = jax.jit(functools.partial(train_chunk, agent, spec, 5))
+    jax.block_until_ready(chunk(state, jax.random.PRNGKey(0), data))
+print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)
+"""
+
+
+def bench_memory() -> list[dict]:
+    """Peak resident memory (MiB) of loading the largest dataset (puzzle-4x6-play: 5,005,000 transitions of
+    115 floats, synthetic values), alone and with a paper-size CGCIVL training chunk on it, each in a fresh
+    process. Observations and next observations are held separately, as OGBench's non-compact loader does."""
+    import subprocess
+
+    shape = ("5005000", "115", "5")
+    out = []
+    for kind, method in (("load", "-"), ("train", "cgcivl")):
+        proc = subprocess.run([sys.executable, "-c", MEMORY_PROBE, kind, method, *shape], capture_output=True,
+                              text=True, check=True)
+        out.append({"name": f"peak_rss_{kind}", "method": method, "size": "puzzle-4x6-play shape, paper size",
+                    "value": float(proc.stdout.split()[-1]), "unit": "MiB"})
+    return out
+
+
+GROUPS = ("matmul", "iqe", "agents", "host", "cgcivl", "eval", "generation", "memory")
 
 
 def main(argv=None) -> int:
@@ -358,7 +395,7 @@ def main(argv=None) -> int:
                "host": lambda: bench_host(args.sizes),
                "cgcivl": lambda: [r for size in args.sizes for r in bench_cgcivl_breakdown(size)],
                "eval": lambda: [r for size in args.sizes for r in bench_eval(size=size)],
-               "generation": bench_generation}
+               "generation": bench_generation, "memory": bench_memory}
     for group in groups:
         for rec in runners[group]():
             if args.json:

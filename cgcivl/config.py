@@ -311,6 +311,11 @@ def figure_cells(cfg: dict, fig: str) -> list[Cell]:
     return _restrict(cfg, [Cell(method, d, v, s) for d in spec["datasets"] for v in variants for s in seeds])
 
 
+def job_seeds(cfg: dict) -> list[int]:
+    """The seeds a vmapped training job trains together (run.vmap_seeds): the config's and the figures'."""
+    return sorted(set(cfg["seeds"]) | set(cfg.get("figures", {}).get("seeds") or []))
+
+
 def all_cells(cfg: dict) -> list[Cell]:
     """Table 1's cells and every configured figure's, each once, in a stable order."""
     out = dict.fromkeys(cells(cfg))

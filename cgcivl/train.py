@@ -123,71 +123,123 @@ def train_cell(cell: Cell, hp: dict, dataset_path, out_dir, config_hash: str = "
     Every `checkpoint_interval` steps (default: each evaluation) the run saves `checkpoint.msgpack`; a run
     that finds one resumes from it and ends with the same files as an uninterrupted run. The checkpoint
     is removed once the run is complete."""
-    out_dir = Path(out_dir)
+    return train_cells([cell], hp, dataset_path, [out_dir], config_hash, show_progress, checkpoint_interval)[0]
+
+
+def _seed_slice(tree, i: int | None):
+    return tree if i is None else jax.tree_util.tree_map(lambda x: x[i], tree)
+
+
+def train_cells(cells: list[Cell], hp: dict, dataset_path, out_dirs, config_hash: str = "",
+                show_progress: bool = True, checkpoint_interval: int | None = None) -> list[dict]:
+    """`train_cell` for cells that differ only in their seed, in one process. With several, one compiled
+    chunk advances every seed at once (`vmap` over the state and the sampling key; the dataset is shared),
+    and each seed is evaluated and written exactly as a run of its own. On CPU the batched matmuls round
+    differently in the last bit, so a vmapped seed matches its separate run to float precision, not bit for
+    bit (README)."""
+    if len({(c.method, c.dataset, c.variant) for c in cells}) != 1:
+        raise ValueError(f"train_cells: cells must differ only in seed, got {cells}")
+    vmapped = len(cells) > 1
+    seeds = range(len(cells)) if vmapped else [None]
+    out_dirs = [Path(d) for d in out_dirs]
     start = time.perf_counter()
-    evaluator = Evaluator(cell.dataset, hp["eval_episodes"], hp["eval_tasks"])
+    cell0 = cells[0]
+    evaluator = Evaluator(cell0.dataset, hp["eval_episodes"], hp["eval_tasks"])
     env = evaluator.envs[0]
     fmt.validate_file(dataset_path, ob_dim=env.observation_space.shape[0], act_dim=env.action_space.shape[0])
     data = sampling.load(dataset_path)
-    action_dim = data.actions.shape[1]
-    agent = make_agent(cell.method, hp, action_dim)
+    agent = make_agent(cell0.method, hp, data.actions.shape[1])
     spec = batch_spec(agent)
 
-    key = jax.random.PRNGKey(cell.seed)
-    k_init, k_train = jax.random.split(key)
     example = data.observations[:1]
-    state = jax.jit(agent.init)(k_init, example, example)
-    chunk = jax.jit(functools.partial(train_chunk, agent, spec, hp["log_interval"]), donate_argnums=(0,))
+    k_init, k_train = (jnp.stack(k) for k in zip(*(jax.random.split(jax.random.PRNGKey(c.seed)) for c in cells)))
+    one_chunk = functools.partial(train_chunk, agent, spec, hp["log_interval"])
+    if vmapped:
+        state = jax.jit(jax.vmap(agent.init, in_axes=(0, None, None)))(k_init, example, example)
+        chunk = jax.jit(jax.vmap(one_chunk, in_axes=(0, 0, None)), donate_argnums=(0,))
+        key = k_train
+    else:
+        state = jax.jit(agent.init)(k_init[0], example, example)
+        chunk = jax.jit(one_chunk, donate_argnums=(0,))
+        key = k_train[0]
     t0 = time.perf_counter()
-    chunk = chunk.lower(state, k_train, data).compile()  # compile once, outside the timed loop
+    chunk = chunk.lower(state, key, data).compile()  # compile once, outside the timed loop
     compile_time = time.perf_counter() - t0
     act = jax.jit(lambda params, obs, goals: agent.act(params, obs, goals, jax.random.PRNGKey(0), 0.0))
 
-    checkpoint = out_dir / CHECKPOINT
-    fingerprint = run_fingerprint(cell, hp, dataset_path)
-    progress = {"train_rows": [], "eval_rows": [], "train_time": 0.0, "eval_time": 0.0}
-    key, done_steps = k_train, 0
-    if checkpoint.exists():
-        state, key, done_steps, progress = load_checkpoint(checkpoint, state, fingerprint)
-        tqdm.write(f"{cell.run_dir}: resuming from its checkpoint at step {done_steps}")
+    checkpoints = [d / CHECKPOINT for d in out_dirs]
+    fingerprints = [run_fingerprint(c, hp, dataset_path) for c in cells]
+    progress = [{"train_rows": [], "eval_rows": [], "train_time": 0.0, "eval_time": 0.0} for _ in cells]
+    state, key, done_steps, progress = _resume(checkpoints, fingerprints, state, key, progress, seeds)
     every = checkpoint_interval or hp["eval_interval"]
     if every % hp["log_interval"]:
         raise ValueError(f"checkpoint_interval {every} must be a multiple of log_interval {hp['log_interval']}")
-    with tqdm(total=hp["train_steps"], initial=done_steps, desc=f"{cell.method} {cell.dataset} s{cell.seed}",
-              unit="step", disable=not show_progress, mininterval=5.0) as bar:
+    desc = f"{cell0.method} {cell0.dataset} s{','.join(str(c.seed) for c in cells)}"
+    with tqdm(total=hp["train_steps"], initial=done_steps, desc=desc, unit="step", disable=not show_progress,
+              mininterval=5.0) as bar:
         for step in range(done_steps + hp["log_interval"], hp["train_steps"] + 1, hp["log_interval"]):
             t0 = time.perf_counter()
             state, key, metrics = chunk(state, key, data)
-            metrics = {k: float(v) for k, v in jax.device_get(metrics).items()}
-            progress["train_time"] += time.perf_counter() - t0
-            check_finite(metrics, step)
-            progress["train_rows"].append({"step": step, **metrics})
+            metrics = jax.device_get(metrics)
+            elapsed = time.perf_counter() - t0
+            for i, prog in zip(seeds, progress):
+                row = {k: float(v if i is None else v[i]) for k, v in metrics.items()}
+                check_finite(row, step)
+                prog["train_time"] += elapsed / len(cells)
+                prog["train_rows"].append({"step": step, **row})
             bar.update(hp["log_interval"])
-            bar.set_postfix(value_loss=f"{metrics.get('value_loss', float('nan')):.3g}", refresh=False)
             if step % hp["eval_interval"] == 0:
-                t0 = time.perf_counter()
-                params = state.params
-                policy = lambda obs, goals: act(params, obs, goals)  # noqa: E731
-                for row in evaluator.run(policy, cell.seed, step):
-                    progress["eval_rows"].append({"step": step, **row})
-                progress["eval_time"] += time.perf_counter() - t0
+                for i, cell, prog in zip(seeds, cells, progress):
+                    t0 = time.perf_counter()
+                    params = _seed_slice(state.params, i)
+                    policy = lambda obs, goals: act(params, obs, goals)  # noqa: E731
+                    prog["eval_rows"] += [{"step": step, **row} for row in evaluator.run(policy, cell.seed, step)]
+                    prog["eval_time"] += time.perf_counter() - t0
             if step % every == 0 and step < hp["train_steps"]:
-                save_checkpoint(checkpoint, state, key, step, fingerprint, progress)
+                for i, path, fp, prog in zip(seeds, checkpoints, fingerprints, progress):
+                    save_checkpoint(path, _seed_slice(state, i), _seed_slice(key, i), step, fp, prog)
     evaluator.close()
 
-    ids = {"method": cell.method, "dataset": cell.dataset, "variant": cell.variant, "seed": cell.seed}
-    eval_frame = pd.DataFrame([{**ids, **r} for r in progress["eval_rows"]])
-    train_frame = pd.DataFrame(progress["train_rows"])
-    meta = {"cell": ids, "hyperparameters": hp, "config_hash": config_hash, **io.provenance()}
-    io.save_bytes(out_dir / "params.msgpack", flax.serialization.to_bytes(jax.device_get(state.params)))
-    io.save_parquet(out_dir / "train.parquet", train_frame, meta)
-    io.save_parquet(out_dir / "eval.parquet", eval_frame, meta)
-    run = {**meta, "dataset_path": str(Path(dataset_path).resolve()),
-           "final_success": final_success(eval_frame, hp["final_evals"]),
-           "wall_time_s": time.perf_counter() - start, "compile_time_s": compile_time, "train_time_s": progress["train_time"],
-           "eval_time_s": progress["eval_time"], "resumed_from_step": done_steps or None,
-           "train_steps_per_s": (hp["train_steps"] - done_steps) / max(progress["train_time"], 1e-9),
-           "finished": io.utc_now()}
-    io.save_json(out_dir / "run.json", run)
-    checkpoint.unlink(missing_ok=True)  # the run is complete: params.msgpack holds the final state
-    return run
+    runs = []
+    for i, cell, out_dir, prog in zip(seeds, cells, out_dirs, progress):
+        ids = {"method": cell.method, "dataset": cell.dataset, "variant": cell.variant, "seed": cell.seed}
+        eval_frame = pd.DataFrame([{**ids, **r} for r in prog["eval_rows"]])
+        meta = {"cell": ids, "hyperparameters": hp, "config_hash": config_hash, **io.provenance()}
+        params = jax.device_get(_seed_slice(state.params, i))
+        io.save_bytes(out_dir / "params.msgpack", flax.serialization.to_bytes(params))
+        io.save_parquet(out_dir / "train.parquet", pd.DataFrame(prog["train_rows"]), meta)
+        io.save_parquet(out_dir / "eval.parquet", eval_frame, meta)
+        run = {**meta, "dataset_path": str(Path(dataset_path).resolve()),
+               "final_success": final_success(eval_frame, hp["final_evals"]),
+               "wall_time_s": time.perf_counter() - start, "compile_time_s": compile_time,
+               "train_time_s": prog["train_time"], "eval_time_s": prog["eval_time"],
+               "resumed_from_step": done_steps or None, "seeds_in_process": len(cells),
+               "train_steps_per_s": (hp["train_steps"] - done_steps) / max(prog["train_time"], 1e-9),
+               "finished": io.utc_now()}
+        io.save_json(out_dir / "run.json", run)
+        (out_dir / CHECKPOINT).unlink(missing_ok=True)  # complete: params.msgpack holds the final state
+        runs.append(run)
+    return runs
+
+
+def _resume(checkpoints, fingerprints, state, key, progress, seeds):
+    """Continue from the runs' checkpoints when they exist (all of them, at one step), else from scratch."""
+    found = [p.exists() for p in checkpoints]
+    if not any(found):
+        return state, key, 0, progress
+    if not all(found):
+        missing = [str(p) for p, f in zip(checkpoints, found) if not f]
+        raise CheckpointError(f"seeds trained together must resume together; missing checkpoints: {missing}")
+    loaded = [load_checkpoint(p, _seed_slice(state, i), fp) for p, i, fp in zip(checkpoints, seeds, fingerprints)]
+    steps = {step for _, _, step, _ in loaded}
+    if len(steps) != 1:
+        raise CheckpointError(f"checkpoints of seeds trained together are at different steps {sorted(steps)}")
+    if seeds == [None]:
+        state, key, step, prog = loaded[0]
+        progress = [prog]
+    else:
+        state = jax.tree_util.tree_map(lambda *xs: jnp.stack(xs), *[s for s, _, _, _ in loaded])
+        key = jnp.stack([k for _, k, _, _ in loaded])
+        step, progress = steps.pop(), [p for _, _, _, p in loaded]
+    tqdm.write(f"resuming {len(loaded)} run(s) from their checkpoints at step {step}")
+    return state, key, step, progress

@@ -120,3 +120,16 @@ def test_plan_reports_bad_config(tmp_path, capsys):
     bad.write_text(yaml.safe_dump(cfg))
     assert plan.main(["--configfile", str(bad)]) == 2
     assert "'nope' is not one of" in capsys.readouterr().err
+
+
+def test_paper_scale_plans_every_cell_with_the_papers_steps():
+    cfg = C.load("config/paper.yaml")
+    cells = C.cells(cfg)
+    assert len(cells) == 7 * 27 * 8 and len({c.dataset for c in cells}) == 27
+    steps = {(c.method, c.dataset): C.resolve(cfg, c)["train_steps"] for c in cells if c.seed == 0}
+    longer = {("cgcivl", "antmaze-giant-stitch-v0"): 2_000_000, ("cgcivl", "humanoidmaze-giant-navigate-v0"): 3_000_000,
+              ("cgcivl", "humanoidmaze-giant-stitch-v0"): 3_000_000}
+    for key, n in steps.items():
+        assert n == longer.get(key, 1_000_000), key
+    fig_cells = set(C.all_cells(cfg)) - set(cells)
+    assert {c.variant for c in fig_cells} >= {"alpha0.1", "eta0", "eta1", "nohf", "noqd"}

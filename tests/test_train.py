@@ -1,6 +1,7 @@
 """Training runs: checkpoints, resuming after an interruption, and refusing a checkpoint it cannot trust."""
 import json
 
+import pandas as pd
 import pytest
 
 from cgcivl import config as C
@@ -72,3 +73,46 @@ def test_checkpoint_of_other_hyperparameters_is_refused(tiny_pointmaze, tmp_path
     other = {**tiny_hp(), "lr": 1e-3}
     with pytest.raises(T.CheckpointError, match="another cell, config or dataset"):
         T.train_cell(CELL, other, tiny_pointmaze[0], tmp_path, show_progress=False, checkpoint_interval=10)
+
+
+def _params(run_dir):
+    import flax.serialization
+    import jax
+
+    return jax.tree_util.tree_leaves(flax.serialization.msgpack_restore((run_dir / "params.msgpack").read_bytes()))
+
+
+def test_vmapped_seeds_match_separate_runs(tiny_pointmaze, tmp_path):
+    import numpy as np
+
+    cells = [C.Cell("gcivl", "pointmaze-medium-navigate-v0", "default", s) for s in (0, 1)]
+    together = [tmp_path / "together" / f"seed{c.seed}" for c in cells]
+    T.train_cells(cells, tiny_hp(), tiny_pointmaze[0], together, show_progress=False)
+    for cell, joint in zip(cells, together):
+        alone = tmp_path / "alone" / f"seed{cell.seed}"
+        T.train_cell(cell, tiny_hp(), tiny_pointmaze[0], alone, show_progress=False)
+        for a, b in zip(_params(alone), _params(joint)):
+            np.testing.assert_allclose(a, b, atol=1e-4)  # batched matmuls round differently in the last bit
+        ta, tb = (pd.read_parquet(d / "train.parquet") for d in (alone, joint))
+        np.testing.assert_allclose(ta.drop(columns="step").to_numpy(), tb.drop(columns="step").to_numpy(),
+                                   rtol=1e-3, atol=1e-5)
+        ea, eb = (pd.read_parquet(d / "eval.parquet") for d in (alone, joint))
+        assert list(ea.seed) == list(eb.seed) == [cell.seed] * len(ea)
+        assert json.loads((joint / "run.json").read_text())["seeds_in_process"] == 2
+    a0, a1 = _params(together[0]), _params(together[1])
+    assert any(not np.array_equal(x, y) for x, y in zip(a0, a1))  # the seeds really differ
+
+
+def test_vmapped_seeds_resume_together(tiny_pointmaze, tmp_path, monkeypatch):
+    cells = [C.Cell("gcivl", "pointmaze-medium-navigate-v0", "default", s) for s in (0, 1)]
+    full = [tmp_path / "full" / f"seed{c.seed}" for c in cells]
+    T.train_cells(cells, tiny_hp(), tiny_pointmaze[0], full, show_progress=False, checkpoint_interval=10)
+    dirs = [tmp_path / "cut" / f"seed{c.seed}" for c in cells]
+    _interrupt_after_checkpoints(monkeypatch, 4)  # two seeds x two checkpoint steps
+    with pytest.raises(KeyboardInterrupt):
+        T.train_cells(cells, tiny_hp(), tiny_pointmaze[0], dirs, show_progress=False, checkpoint_interval=10)
+    monkeypatch.undo()
+    T.train_cells(cells, tiny_hp(), tiny_pointmaze[0], dirs, show_progress=False, checkpoint_interval=10)
+    for a, b in zip(full, dirs):
+        for name in OUTPUTS:
+            assert (a / name).read_bytes() == (b / name).read_bytes(), (b, name)

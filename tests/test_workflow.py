@@ -1,5 +1,6 @@
 """The Snakemake workflow end to end at smoke scale, in a copy of the repository's tracked files."""
 import json
+import re
 import shutil
 import subprocess
 import sys
@@ -38,6 +39,8 @@ def test_dry_run_with_every_config(workdir, configfile):
     out = snakemake(workdir, *args).stdout
     name = yaml.safe_load((REPO / (configfile or "config/config.yaml")).read_text())["name"]
     assert f"paper_figs/{name}/table1.md" in out
+    if configfile == "config/paper.yaml":
+        assert re.search(r"^train\s+1512$", out, re.M)  # 7 methods x 27 datasets x 8 seeds
 
 
 def test_bad_config_stops_before_any_job(workdir):

@@ -20,7 +20,11 @@ rule dataset:
         official_dir=config["data"]["official_dir"],
     threads: config["run"]["dataset_threads"]
     resources:
-        mem_mb=4000,
+        # Collection holds every step in Python lists until it writes: budgeted at 2 KB per transition (an
+        # estimate; puzzle-4x6's 5.5M transitions get ~13 GB).
+        mem_mb=lambda w: 2000 + int(2e-3 * C.dataset_protocol(config, w.dataset)["num_train_episodes"] * 1.1
+                                    * C.dataset_protocol(config, w.dataset)["max_episode_steps"]),
         runtime=120,
+        gpu=0,
     script:
         "../scripts/dataset.py"

@@ -40,5 +40,6 @@ rule expert_gate:
     resources:
         mem_mb=2000,
         runtime=30,
+        gpu=0,
     script:
         "../scripts/expert_gate.py"

@@ -28,6 +28,7 @@ for _fig in ("fig1", "fig4", "fig5", "fig6"):
         resources:
             mem_mb=2000,
             runtime=10,
+            gpu=0,
         script:
             "../scripts/figure.py"
 
@@ -44,6 +45,7 @@ rule value_map:
     resources:
         mem_mb=3000,
         runtime=10,
+        gpu=0,
     script:
         "../scripts/value_map.py"
 
@@ -61,5 +63,6 @@ rule fig3:
     resources:
         mem_mb=2000,
         runtime=10,
+        gpu=0,
     script:
         "../scripts/figure.py"

@@ -16,5 +16,6 @@ rule table1:
     resources:
         mem_mb=2000,
         runtime=10,
+        gpu=0,
     script:
         "../scripts/table1.py"

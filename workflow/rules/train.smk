@@ -1,28 +1,67 @@
 # One training job per cell: method x dataset x variant x seed. The cell's resolved hyperparameters are
-# the rule's params, so changing one hyperparameter re-runs exactly the cells it reaches.
+# the rule's params, so changing one hyperparameter re-runs exactly the cells it reaches. With
+# `run.vmap_seeds: true`, one job trains all of a cell's seeds in one process (vmapped), writing each
+# seed's files where a job of its own would.
 
 
 def cell_of(w):
     return C.Cell(w.method, w.dataset, w.variant, int(w.seed))
 
 
-rule train:
-    input:
-        dataset=f"{RESULTS}/datasets/{{dataset}}.npz",
-    output:
-        eval=f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/eval.parquet",
-        train=f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/train.parquet",
-        run=f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/run.json",
-        params=f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/params.msgpack",
-    params:
-        hp=lambda w: C.resolve(config, cell_of(w)),
-        progress=config["run"]["progress"],
-    threads: config["run"]["train_threads"]
-    resources:
-        mem_mb=6000,
-        # Minutes: 12 h per million steps (a generous GPU budget; the paper's 1M-step runs take a few hours on
-        # one GPU), at least 1 h. On 2 CPU cores no limit applies.
-        runtime=lambda w: max(60, int(12 * 60 * C.resolve(config, cell_of(w))["train_steps"] / 1e6)),
-        gpu=0,
-    script:
-        "../scripts/train.py"
+def train_runtime(w):
+    # Minutes: 12 h per million steps (a generous GPU budget; the paper's 1M-step runs take a few hours on
+    # one GPU), at least 1 h. On 2 CPU cores no limit applies.
+    cell = C.Cell(w.method, w.dataset, w.variant, SEEDS[0] if VMAP_SEEDS else int(w.seed))
+    return max(60, int(12 * 60 * C.resolve(config, cell)["train_steps"] / 1e6))
+
+
+RUN_FILES = ("eval.parquet", "train.parquet", "run.json", "params.msgpack")
+VMAP_SEEDS = config["run"].get("vmap_seeds", False)
+SEEDS = C.job_seeds(config)
+
+
+def run_outputs(seeds):
+    run = f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}"
+    return {name.split(".")[0]: [f"{run}/seed{s}/{name}" for s in seeds] for name in RUN_FILES}
+
+
+if VMAP_SEEDS:
+
+    rule train:
+        input:
+            dataset=f"{RESULTS}/datasets/{{dataset}}.npz",
+        output:
+            **run_outputs(SEEDS),
+        params:
+            hp=lambda w: C.resolve(config, C.Cell(w.method, w.dataset, w.variant, SEEDS[0])),
+            seeds=SEEDS,
+            progress=config["run"]["progress"],
+        threads: config["run"]["train_threads"]
+        resources:
+            mem_mb=6000 + 1000 * len(SEEDS),
+            runtime=train_runtime,
+            gpu=0,
+        script:
+            "../scripts/train.py"
+
+else:
+
+    rule train:
+        input:
+            dataset=f"{RESULTS}/datasets/{{dataset}}.npz",
+        output:
+            eval=f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/eval.parquet",
+            train=f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/train.parquet",
+            run=f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/run.json",
+            params=f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/params.msgpack",
+        params:
+            hp=lambda w: C.resolve(config, cell_of(w)),
+            seeds=lambda w: [int(w.seed)],
+            progress=config["run"]["progress"],
+        threads: config["run"]["train_threads"]
+        resources:
+            mem_mb=6000,
+            runtime=train_runtime,
+            gpu=0,
+        script:
+            "../scripts/train.py"

@@ -109,6 +109,12 @@ properties:
         type: [integer, "null"]
         minimum: 1
         default: null
+      vmap_seeds:
+        description: >
+          train all seeds of a cell in one job, vmapped over seeds (faster where the device has room:
+          measured in BENCHMARKS.md); per-seed files as with one job per seed, equal to float precision
+        type: boolean
+        default: false
       train_threads:
         description: CPU threads per training job (XLA intra-op threads)
         type: integer

@@ -1,4 +1,5 @@
-# rule train: one cell (logic in cgcivl.train). XLA's CPU threads follow the rule's `threads`.
+# rule train: one cell, or all seeds of one cell with run.vmap_seeds (logic in cgcivl.train). XLA's CPU
+# threads follow the rule's `threads`.
 import os
 
 os.environ.setdefault("XLA_FLAGS", f"--xla_cpu_multi_thread_eigen={str(snakemake.threads > 1).lower()} "
@@ -7,12 +8,14 @@ os.environ.setdefault("XLA_FLAGS", f"--xla_cpu_multi_thread_eigen={str(snakemake
 from pathlib import Path  # noqa: E402
 
 from cgcivl import config as C  # noqa: E402
-from cgcivl.train import train_cell  # noqa: E402
+from cgcivl.train import train_cells  # noqa: E402
 
 w = snakemake.wildcards
-cell = C.Cell(w.method, w.dataset, w.variant, int(w.seed))
+cells = [C.Cell(w.method, w.dataset, w.variant, int(s)) for s in snakemake.params.seeds]
+evals = snakemake.output.eval
+out_dirs = [Path(p).parent for p in ([evals] if isinstance(evals, str) else evals)]
 hp = dict(snakemake.params.hp)
 # The checkpoint interval is read from the config, not a param: changing it must not re-run finished cells.
-train_cell(cell, hp, snakemake.input.dataset, Path(snakemake.output.eval).parent,
-           config_hash=C.digest(hp), show_progress=snakemake.params.progress,
-           checkpoint_interval=snakemake.config["run"].get("checkpoint_interval"))
+train_cells(cells, hp, snakemake.input.dataset, out_dirs, config_hash=C.digest(hp),
+            show_progress=snakemake.params.progress,
+            checkpoint_interval=snakemake.config["run"].get("checkpoint_interval"))
