@@ -11,9 +11,15 @@ import numpy as np
 
 
 def make_eval_env(dataset: str):
+    """OGBench's evaluation env of `dataset`; a missing or broken ogbench asset is reported as such."""
     import ogbench
 
-    return ogbench.make_env_and_datasets(dataset, env_only=True)
+    try:
+        return ogbench.make_env_and_datasets(dataset, env_only=True)
+    except (FileNotFoundError, OSError, ValueError) as err:
+        raise RuntimeError(f"cannot build OGBench's env for {dataset}: {type(err).__name__}: {err}. An ogbench "
+                           f"asset is missing or broken: reinstall the pinned package "
+                           f"(pip install --force-reinstall -r environment.lock)") from err
 
 
 def episode_seed(run_seed: int, step: int, task_id: int, episode: int) -> int:

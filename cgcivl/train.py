@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import functools
 import json
+import os
 import time
 from pathlib import Path
 
@@ -126,6 +127,21 @@ def train_cell(cell: Cell, hp: dict, dataset_path, out_dir, config_hash: str = "
     return train_cells([cell], hp, dataset_path, [out_dir], config_hash, show_progress, checkpoint_interval)[0]
 
 
+_ANNOUNCED = []
+
+
+def announce_platform() -> str:
+    """Say once per process where training runs: JAX's backend and devices, and that MuJoCo is headless."""
+    devices = jax.devices()
+    line = (f"cgcivl: JAX on {jax.default_backend()} ({', '.join(str(d) for d in devices)})"
+            + ("; no GPU found, running on CPU" if jax.default_backend() == "cpu" else "")
+            + f"; MuJoCo headless (MUJOCO_GL={os.environ.get('MUJOCO_GL')})")
+    if not _ANNOUNCED:
+        tqdm.write(line)
+        _ANNOUNCED.append(line)
+    return line
+
+
 def _seed_slice(tree, i: int | None):
     return tree if i is None else jax.tree_util.tree_map(lambda x: x[i], tree)
 
@@ -139,6 +155,7 @@ def train_cells(cells: list[Cell], hp: dict, dataset_path, out_dirs, config_hash
     bit (README)."""
     if len({(c.method, c.dataset, c.variant) for c in cells}) != 1:
         raise ValueError(f"train_cells: cells must differ only in seed, got {cells}")
+    announce_platform()
     vmapped = len(cells) > 1
     seeds = range(len(cells)) if vmapped else [None]
     out_dirs = [Path(d) for d in out_dirs]

@@ -92,3 +92,35 @@ def test_divergence_stops_with_step_and_loss_and_writes_no_result(tiny_pointmaze
     with pytest.raises(T.DivergenceError, match=r"diverged at step \d+: (loss '\w+'|a parameter)"):
         T.train_cell(CELL, hp, tiny_pointmaze[0], tmp_path, show_progress=False)
     assert not any((tmp_path / n).exists() for n in ("eval.parquet", "train.parquet", "run.json", "params.msgpack"))
+
+
+def test_headless_cpu_is_said_once(capsys):
+    T._ANNOUNCED.clear()
+    line = T.announce_platform()
+    T.announce_platform()
+    out = capsys.readouterr()
+    assert (out.out + out.err).count("cgcivl: JAX on") == 1
+    assert "MUJOCO_GL=disabled" in line and ("no GPU found" in line or "cpu" not in line)
+
+
+def test_runs_without_a_display():
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "MUJOCO_GL")}
+    code = ("import cgcivl\n"
+            "from cgcivl.evaluate import make_eval_env\n"
+            "e = make_eval_env('pointmaze-medium-navigate-v0'); e.reset(seed=0); e.step(e.action_space.sample())")
+    proc = subprocess.run([sys.executable, "-W", "ignore::DeprecationWarning", "-c", code], env=env,
+                          capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert "DISPLAY" not in proc.stderr  # no GLFW complaint about a missing display
+
+
+def test_missing_ogbench_asset_is_named(monkeypatch):
+    import ogbench
+
+    from cgcivl.evaluate import make_eval_env
+
+    def missing(*a, **k):
+        raise FileNotFoundError("assets/point.xml")
+    monkeypatch.setattr(ogbench, "make_env_and_datasets", missing)
+    with pytest.raises(RuntimeError, match="ogbench asset is missing or broken.*point.xml|point.xml.*ogbench asset"):
+        make_eval_env("pointmaze-medium-navigate-v0")
