@@ -372,12 +372,30 @@ def bench_memory() -> list[dict]:
 GROUPS = ("matmul", "iqe", "agents", "host", "cgcivl", "eval", "generation", "memory")
 
 
+def render_markdown(records: list[dict]) -> str:
+    """One markdown table per measurement name, rows in the order measured."""
+    by_name: dict[str, list[dict]] = {}
+    for rec in records:
+        by_name.setdefault(rec["name"], []).append(rec)
+    out = []
+    for name, recs in by_name.items():
+        out += [f"**{name}** ({recs[0]['unit']})", "", "| method | size | value |", "|---|---|---|"]
+        out += [f"| {r['method']} | {r['size']} | {r['value']:.4g} |" for r in recs]
+        out.append("")
+    return "\n".join(out)
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument("--json", action="store_true", help="one JSON record per measurement")
     parser.add_argument("--only", choices=GROUPS, action="append")
     parser.add_argument("--sizes", nargs="+", default=list(SIZES), choices=list(SIZES))
+    parser.add_argument("--render", metavar="JSONL", help="print the records of a --json run as markdown tables")
     args = parser.parse_args(argv)
+    if args.render:
+        with open(args.render) as f:
+            print(render_markdown([json.loads(line) for line in f if line.strip()]))
+        return 0
     groups = args.only or list(GROUPS)
     machine = {"backend": jax.default_backend(), "devices": [str(d) for d in jax.devices()],
                **io.provenance()["machine"], "versions": io.package_versions()}

@@ -133,3 +133,23 @@ def test_paper_scale_plans_every_cell_with_the_papers_steps():
         assert n == longer.get(key, 1_000_000), key
     fig_cells = set(C.all_cells(cfg)) - set(cells)
     assert {c.variant for c in fig_cells} >= {"alpha0.1", "eta0", "eta1", "nohf", "noqd"}
+
+
+@pytest.mark.parametrize("variant, said", [
+    ("alpha1.5", "alpha=1.5 outside [0, 1]"),
+    ("eta-1", "unknown part 'eta-1'"),
+    ("nohq", "unknown part 'nohq'"),
+])
+def test_bad_variants_name_the_value_and_what_is_allowed(variant, said):
+    cfg = smoke()
+    cfg["variants"] = ["default", variant]
+    assert said in rejected(cfg)
+
+
+def test_figure_sweep_values_are_checked():
+    cfg = smoke()
+    cfg["figures"]["fig4"]["alphas"] = [0.5, 1.5]
+    assert "figures.fig4.alphas" in rejected(cfg)
+    cfg = smoke()
+    cfg["figures"]["fig6"]["datasets"] = ["pointmaze-tiny-stitch-v0"]
+    assert "unknown dataset 'pointmaze-tiny-stitch-v0'" in rejected(cfg)

@@ -126,3 +126,38 @@ def test_expert_gate_decides_whether_an_ant_maze_is_collected(workdir):
     snakemake(workdir, "--cores", "2", "--configfile", "antchain.yaml", "--", data)
     sidecar = json.loads((workdir / (data + ".json")).read_text())
     assert sidecar["expert"]["kind"] == "ant" and sidecar["expert"]["gate"]["passed"]
+
+
+def test_kill_9_of_the_workflow_then_rerun_resumes_and_matches(workdir):
+    """Kill the whole Snakemake process group mid-training; `--unlock`, then the same command again: the
+    job resumes from its checkpoint and its Parquet equals an uninterrupted run's (another config name,
+    the same cell)."""
+    import os
+    import signal
+    import time
+
+    base = yaml.safe_load((REPO / "config" / "smoke.yaml").read_text())
+    base.update(methods=["gcivl"], datasets=["pointmaze-medium-navigate-v0"], seeds=[0], variants=["default"])
+    base.pop("figures")
+    base["overrides"]["all"]["train_steps"] = 4000
+    for name in ("killed", "reference"):
+        (workdir / f"{name}.yaml").write_text(yaml.safe_dump({**base, "name": name}))
+    run = Path("runs/gcivl/pointmaze-medium-navigate-v0/default/seed0")
+    cmd = [*SNAKEMAKE, "--cores", "2", "--configfile", "killed.yaml", "--", "table1"]
+    proc = subprocess.Popen(cmd, cwd=workdir, start_new_session=True, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    checkpoint = workdir / "results" / "killed" / run / "checkpoint.msgpack"
+    deadline = time.time() + 600
+    while not checkpoint.exists():
+        assert proc.poll() is None and time.time() < deadline, "no checkpoint before the run ended"
+        time.sleep(0.1)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert not (workdir / "results" / "killed" / run / "eval.parquet").exists()
+    snakemake(workdir, "--unlock", "--configfile", "killed.yaml")
+    snakemake(workdir, "--cores", "2", "--configfile", "killed.yaml", "--", "table1")
+    snakemake(workdir, "--cores", "2", "--configfile", "reference.yaml", "--", "table1")
+    killed, reference = workdir / "results" / "killed" / run, workdir / "results" / "reference" / run
+    assert json.loads((killed / "run.json").read_text())["resumed_from_step"] >= 250  # a checkpoint per eval
+    for name in ("eval.parquet", "train.parquet", "params.msgpack"):
+        assert (killed / name).read_bytes() == (reference / name).read_bytes(), name
