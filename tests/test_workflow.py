@@ -161,3 +161,16 @@ def test_kill_9_of_the_workflow_then_rerun_resumes_and_matches(workdir):
     assert json.loads((killed / "run.json").read_text())["resumed_from_step"] >= 250  # a checkpoint per eval
     for name in ("eval.parquet", "train.parquet", "params.msgpack"):
         assert (killed / name).read_bytes() == (reference / name).read_bytes(), name
+
+
+def test_changing_one_hyperparameter_reruns_only_its_cells(workdir):
+    cfg = yaml.safe_load((REPO / "config" / "smoke.yaml").read_text())
+    cfg.update(name="onehp", methods=["gcbc", "gcivl"], datasets=["pointmaze-medium-stitch-v0"], seeds=[0],
+               variants=["default"])
+    cfg.pop("figures")
+    (workdir / "onehp.yaml").write_text(yaml.safe_dump(cfg))
+    snakemake(workdir, "--cores", "2", "--configfile", "onehp.yaml", "--", "table1")
+    cfg["overrides"]["gcivl"] = {"lr": 0.001}
+    (workdir / "onehp.yaml").write_text(yaml.safe_dump(cfg))
+    out = snakemake(workdir, "-n", "--cores", "2", "--configfile", "onehp.yaml", "--", "table1").stdout
+    assert re.search(r"^train\s+1$", out, re.M) and "method=gcivl" in out and "method=gcbc" not in out
