@@ -40,7 +40,9 @@ def test_dry_run_with_every_config(workdir, configfile):
     name = yaml.safe_load((REPO / (configfile or "config/config.yaml")).read_text())["name"]
     assert f"paper_figs/{name}/table1.md" in out
     if configfile == "config/paper.yaml":
-        assert re.search(r"^train\s+1512$", out, re.M)  # 7 methods x 27 datasets x 8 seeds
+        # (The form above builds the default target `all`: the file `table1` is read as a config file.)
+        table_only = snakemake(workdir, "-n", "--cores", "2", "table1", "--configfile", configfile).stdout
+        assert re.search(r"^train\s+1512$", table_only, re.M)  # 7 methods x 27 datasets x 8 seeds
 
 
 def test_bad_config_stops_before_any_job(workdir):
