@@ -102,21 +102,15 @@ def collect_episode(env, dataset_type: str, action_noise: float, low_level_polic
     return steps
 
 
-def needs_expert(env_name: str) -> str | None:
-    """The expert kind ('ant', 'humanoid') a maze's agent needs, None for the point maze."""
-    for kind in ("ant", "humanoid"):
-        if env_name.startswith(f"{kind}maze"):
-            return kind
-    return None
-
-
 def collect(protocol: dict, num_episodes: int, low_level_policy=None, progress=None) -> list[dict]:
     """`num_episodes` episodes under `protocol`; the global NumPy RNG must be seeded by the caller
     (OGBench's maze envs draw their start and goal noise from it). Ant and humanoid mazes load their
     expert from `protocol['expert_dir']` unless a `low_level_policy` is given."""
     if protocol["generator"] != "locomaze":
         raise ValueError(f"generator {protocol['generator']!r} is not a locomaze protocol")
-    kind = needs_expert(protocol["env_name"])
+    from cgcivl.config import expert_kind
+
+    kind = expert_kind(protocol["env_name"])  # 'antmaze-medium-v0' -> 'ant'; None for point mazes
     if kind is not None and low_level_policy is None:
         if not protocol.get("expert_dir"):
             raise ValueError(f"{protocol['env_name']}: {kind} mazes need a low-level expert (expert_dir)")
