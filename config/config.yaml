@@ -1,6 +1,8 @@
 # The default scale: what `snakemake --cores 2 table1` runs on a 2-core CPU machine.
-# PROVISIONAL until issue 10 chooses it by measurement: the six pointmaze datasets at OGBench's full size,
-# 3 seeds, OGBench's per-method and per-dataset hyperparameters with fewer steps and smaller networks.
+# Chosen by measurement (issue 10; the arithmetic and every deviation from the paper's protocol are in
+# REPRODUCTION.md, "The default scale"): the six pointmaze datasets at OGBench's full size, 3 seeds, OGBench's
+# per-method and per-dataset hyperparameters with 1/100 of the steps, a quarter of the batch and networks
+# half as wide and two layers deep. Measured: ~4 h for `table1` on the 2-core machine (README).
 name: default
 methods: [gcbc, gcivl, gciql, qrl, crl, hiql, cgcivl]
 datasets:
@@ -17,20 +19,22 @@ data:
   seed: 0
 run:
   log_interval: 1000
-  eval_interval: 10000
+  eval_interval: 2000      # 5 points per learning curve
   train_threads: 1
   progress: true
 eval:
   tasks: [1, 2, 3, 4, 5]
-  final_evals: 3
+  final_evals: 2          # mean of the evaluations at 80% and 100% of training (OGBench: 80/90/100%)
 overrides:
   all:
-    train_steps: 50000
-    batch_size: 256
-    value_hidden_dims: [256, 256]
-    actor_hidden_dims: [256, 256]
-    eval_episodes: 10
-figures:                  # the paper's figures at this scale (provisional sweep sizes, issue 10)
+    train_steps: 10000      # paper: 1M (CGCIVL 2M/3M on three datasets)
+    batch_size: 256         # paper: 1024
+    value_hidden_dims: [256, 256]   # paper: [512, 512, 512]
+    actor_hidden_dims: [256, 256]   # paper: [512, 512, 512]; CGCIVL's [256, 256]
+    latent_dim: 256         # QRL's, CRL's and CGCIVL's IQE/contrastive latent; paper: 512
+    eval_episodes: 10       # per task; paper: 50
+figures:                  # the paper's figures at this scale: one seed per sweep point
+  seeds: [0]
   fig1: {method: gcivl, datasets: [pointmaze-large-navigate-v0, pointmaze-large-stitch-v0], alphas: [0.1, 0.5, 0.9, 1.0]}
   fig3: {dataset: pointmaze-giant-stitch-v0, variant: alpha0.7, methods: [gcivl, cgcivl], seed: 0, task: 1}
   fig4: {datasets: [pointmaze-large-navigate-v0, pointmaze-large-stitch-v0], alphas: [0.1, 0.5, 0.9, 1.0]}
