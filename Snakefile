@@ -9,9 +9,10 @@ from snakemake.utils import min_version, validate
 min_version("9.0")
 
 
-# The default config only when none is given: a `configfile:` directive would be deep-merged *under* a
-# --configfile, leaking default-scale overrides into the smoke and paper scales.
-if not config:
+# The default config only when no --configfile is given: a `configfile:` directive would be deep-merged
+# *under* a --configfile, leaking default-scale overrides into the smoke and paper scales. (--config values
+# alone, e.g. `--config restrict=...`, still land on top of the default config.)
+if not workflow.overwrite_configfiles:
 
     configfile: "config/config.yaml"
 

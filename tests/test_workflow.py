@@ -43,6 +43,10 @@ def test_dry_run_with_every_config(workdir, configfile):
         # (The form above builds the default target `all`: the file `table1` is read as a config file.)
         table_only = snakemake(workdir, "-n", "--cores", "2", "table1", "--configfile", configfile).stdout
         assert re.search(r"^train\s+1512$", table_only, re.M)  # 7 methods x 27 datasets x 8 seeds
+    if configfile is None:
+        # --config alone lands on top of the default config (it does not replace it)
+        one_seed = snakemake(workdir, "-n", "--cores", "2", "--config", "restrict={seeds: [0]}", "--", "table1").stdout
+        assert re.search(r"^train\s+42$", one_seed, re.M)  # 7 methods x 6 pointmaze datasets x 1 seed
 
 
 def test_bad_config_stops_before_any_job(workdir):
