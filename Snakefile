@@ -46,6 +46,8 @@ rule all:
     input:
         expand(f"{FIGS}/table1.{{ext}}", ext=["md", "csv", "tex"]),
         expand(f"{FIGS}/{{fig}}.{{ext}}", fig=FIGURE_RULES, ext=["png", "pdf"]),
+        f"{FIGS}/runs.csv",
+        f"{FIGS}/provenance.json",
 
 
 include: "workflow/rules/experts.smk"

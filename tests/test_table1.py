@@ -1,8 +1,11 @@
+import json
+
 import numpy as np
 import pandas as pd
 import pytest
 
 from cgcivl import io
+from cgcivl.report.provenance import write_provenance
 from cgcivl.report.table1 import write_table1
 from cgcivl.results import final_success
 
@@ -112,3 +115,36 @@ def test_iqm_table_per_method(tmp_path):
     assert table.loc["gcivl", "iqm"] == pytest.approx(30.0)  # middle two of 0, 20, 40, 100
     assert table.loc["gcivl", "n_runs"] == 4 and table.loc["hiql", "n_runs"] == 0
     assert table.loc["gcivl", "ci_low"] <= 30.0 <= table.loc["gcivl", "ci_high"]
+
+
+def with_run_record(eval_path, commit, wall_time_s, train_steps=500):
+    cell = dict(zip(["method", "dataset", "variant", "seed"], eval_path.parts[-5:-1]))
+    cell["seed"] = int(cell["seed"].removeprefix("seed"))
+    io.save_json(eval_path.with_name("run.json"), {
+        "cell": cell, "hyperparameters": {"train_steps": train_steps}, "config_hash": "h", "git_commit": commit,
+        "versions": {"jax": "0.0"}, "machine": {"cpus": 2}, "wall_time_s": wall_time_s, "compile_time_s": 1.0,
+        "train_time_s": wall_time_s - 2, "eval_time_s": 1.0, "finished": f"2026-01-0{int(wall_time_s)}T00:00:00"})
+    return eval_path
+
+
+def test_runs_csv_and_provenance_come_from_the_runs(tmp_path):
+    ds = "pointmaze-medium-stitch-v0"
+    paths = [with_run_record(synthetic_run(tmp_path, "gcivl", ds, 0, {10: [0] * 5, 20: [1, 1, 0, 0, 0]}), "abc", 5.0),
+             with_run_record(synthetic_run(tmp_path, "cgcivl", ds, 1, {20: [1] * 5}, variant="eta0"), "def", 7.0)]
+    write_provenance(paths, final_evals=1, config={"name": "x"}, out_dir=tmp_path / "out")
+    runs = pd.read_csv(tmp_path / "out" / "runs.csv")
+    assert runs[["method", "variant", "seed"]].values.tolist() == [["cgcivl", "eta0", 1], ["gcivl", "default", 0]]
+    assert runs["success"].tolist() == pytest.approx([100.0, 40.0])  # the final evaluation only
+    assert runs["git_commit"].tolist() == ["def", "abc"] and runs["train_steps"].tolist() == [500, 500]
+    record = json.loads((tmp_path / "out" / "provenance.json").read_text())
+    assert record["config"] == {"name": "x"} and record["runs"] == 2
+    assert record["git_commits"] == ["abc", "def"] and record["versions"] == [{"jax": "0.0"}]
+    assert record["compute_s"]["wall_time_s"] == pytest.approx(12.0)
+    assert record["first_run_finished"] < record["last_run_finished"]
+
+
+def test_provenance_refuses_an_unfinished_run(tmp_path):
+    path = synthetic_run(tmp_path, "gcivl", "pointmaze-medium-stitch-v0", 0, {10: [1] * 5})
+    with pytest.raises(FileNotFoundError, match="run.json"):
+        write_provenance([path], final_evals=1, config={}, out_dir=tmp_path / "out")
+    assert not (tmp_path / "out" / "runs.csv").exists()

@@ -76,6 +76,12 @@ def test_smoke_workflow_end_to_end(workdir):
     assert (ran.n_seeds == 2).all() and ran.success_mean.between(0, 100).all()
     assert ran.paper_mean.notna().all()
     assert "not run" in (figs / "table1.md").read_text()
+    runs = pd.read_csv(figs / "runs.csv")  # every run the tables and figures read, with its provenance
+    assert len(runs) == len(set(map(tuple, runs[["method", "dataset", "variant", "seed"]].values)))
+    assert {"nohf", "noqd", "default"} <= set(runs.variant) and runs.success.between(0, 100).all()
+    provenance = json.loads((figs / "provenance.json").read_text())
+    assert provenance["runs"] == len(runs) and provenance["config"]["name"] == "smoke"
+    assert len(provenance["git_commits"]) == 1 and provenance["versions"][0]["jax"]
 
     run_dir = workdir / "results" / "smoke" / "runs" / "gcivl" / "pointmaze-medium-stitch-v0" / "default" / "seed1"
     evals = pd.read_parquet(run_dir / "eval.parquet")

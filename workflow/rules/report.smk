@@ -19,3 +19,23 @@ rule table1:
         gpu=0,
     script:
         "../scripts/table1.py"
+
+
+rule provenance:
+    # Every run the tables and figures read (Table 1's cells and the figures'), one row each, and what
+    # those runs recorded of themselves: config, commits, package versions, machines, compute time.
+    input:
+        evals=[f"{RESULTS}/{cell.run_dir}/eval.parquet" for cell in C.all_cells(config)],
+        runs=[f"{RESULTS}/{cell.run_dir}/run.json" for cell in C.all_cells(config)],
+    output:
+        runs=f"{FIGS}/runs.csv",
+        provenance=f"{FIGS}/provenance.json",
+    params:
+        final_evals=config["eval"]["final_evals"],
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
+        gpu=0,
+    script:
+        "../scripts/provenance.py"

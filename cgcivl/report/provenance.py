@@ -1,0 +1,76 @@
+"""What a rendered report came from: one tidy row per run, and one record of how the runs were made.
+
+    runs.csv         method, dataset, variant, seed, success (%, the final evaluations' mean), the run's
+                     steps, timings (s) and git commit: every number of the tables and figures, per run
+    provenance.json  the config, the commits, package versions and machines the runs recorded, and their
+                     summed compute time
+
+Read only from the runs' own files (eval.parquet and the run.json beside it), never from the config alone,
+so a report cannot claim a provenance its runs do not carry.
+"""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pandas as pd
+
+from cgcivl import io
+from cgcivl.results import final_successes, load_evals
+
+TIMINGS = ("wall_time_s", "compile_time_s", "train_time_s", "eval_time_s")
+KEYS = ["method", "dataset", "variant", "seed"]
+
+
+def run_record(eval_path) -> dict:
+    """run.json beside an eval.parquet; a run without one is not finished."""
+    path = Path(eval_path).with_name("run.json")
+    if not path.exists():
+        raise FileNotFoundError(f"{path}: missing; {eval_path} is not from a finished run")
+    return json.loads(path.read_text())
+
+
+def runs_frame(eval_paths, final_evals: int) -> pd.DataFrame:
+    """One row per run: its cell, final success (%), train steps, timings and commit."""
+    success = final_successes(load_evals(eval_paths), final_evals)
+    rows = []
+    for path in eval_paths:
+        record = run_record(path)
+        rows.append({**{k: record["cell"][k] for k in KEYS},
+                     "train_steps": record["hyperparameters"]["train_steps"],
+                     **{k: record[k] for k in TIMINGS},
+                     "git_commit": record["git_commit"], "config_hash": record["config_hash"]})
+    meta = pd.DataFrame(rows, columns=KEYS + ["train_steps", *TIMINGS, "git_commit", "config_hash"])
+    frame = success.merge(meta, on=KEYS, how="outer", validate="one_to_one")
+    return frame.sort_values(KEYS).reset_index(drop=True)
+
+
+def provenance(eval_paths, config: dict) -> dict:
+    """The config of this report and what its runs recorded of themselves, deduplicated."""
+    records = [run_record(p) for p in eval_paths]
+
+    def distinct(key):
+        return sorted({json.dumps(r[key], sort_keys=True) for r in records})
+
+    return {
+        "config": config,
+        "runs": len(records),
+        "git_commits": [json.loads(c) for c in distinct("git_commit")],
+        "versions": [json.loads(v) for v in distinct("versions")],
+        "machines": [json.loads(m) for m in distinct("machine")],
+        "compute_s": {k: round(sum(r[k] for r in records), 1) for k in TIMINGS},
+        "first_run_finished": min((r["finished"] for r in records), default=None),
+        "last_run_finished": max((r["finished"] for r in records), default=None),
+        "rendered_by": io.provenance(),
+        "rendered": io.utc_now(),
+    }
+
+
+def write_provenance(eval_paths, final_evals: int, config: dict, out_dir) -> pd.DataFrame:
+    """runs.csv and provenance.json in out_dir, each written atomically."""
+    out_dir = Path(out_dir)
+    frame = runs_frame(eval_paths, final_evals)
+    with io.atomic_path(out_dir / "runs.csv") as tmp:
+        frame.to_csv(tmp, index=False, float_format="%.4f")
+    io.save_json(out_dir / "provenance.json", provenance(eval_paths, config))
+    return frame
