@@ -1,8 +1,8 @@
 # The default scale: what `snakemake --cores 2 table1` runs on a 2-core CPU machine.
 # Chosen by measurement (issue 10; the arithmetic and every deviation from the paper's protocol are in
 # REPRODUCTION.md, "The default scale"): the six pointmaze datasets at OGBench's full size, 3 seeds, OGBench's
-# per-method and per-dataset hyperparameters with 1/100 of the steps, a quarter of the batch and networks
-# half as wide and two layers deep. Measured: ~4 h for `table1` on the 2-core machine (README).
+# per-method and per-dataset hyperparameters with 1/20 of the steps, an eighth of the batch and networks a
+# quarter as wide and two layers deep. `table1` on the 2-core machine: see README ("How long it takes").
 name: default
 methods: [gcbc, gcivl, gciql, qrl, crl, hiql, cgcivl]
 datasets:
@@ -19,7 +19,7 @@ data:
   seed: 0
 run:
   log_interval: 1000
-  eval_interval: 2000      # 5 points per learning curve
+  eval_interval: 10000     # 5 points per learning curve
   train_threads: 1
   progress: true
 eval:
@@ -27,11 +27,11 @@ eval:
   final_evals: 2          # mean of the evaluations at 80% and 100% of training (OGBench: 80/90/100%)
 overrides:
   all:
-    train_steps: 10000      # paper: 1M (CGCIVL 2M/3M on three datasets)
-    batch_size: 256         # paper: 1024
-    value_hidden_dims: [256, 256]   # paper: [512, 512, 512]
-    actor_hidden_dims: [256, 256]   # paper: [512, 512, 512]; CGCIVL's [256, 256]
-    latent_dim: 256         # QRL's, CRL's and CGCIVL's IQE/contrastive latent; paper: 512
+    train_steps: 50000      # paper: 1M (CGCIVL 2M/3M on three non-pointmaze datasets)
+    batch_size: 128         # paper: 1024
+    value_hidden_dims: [128, 128]   # paper: [512, 512, 512]
+    actor_hidden_dims: [128, 128]   # paper: [512, 512, 512]; CGCIVL's [256, 256]
+    latent_dim: 128         # QRL's, CRL's and CGCIVL's IQE/contrastive latent; paper: 512
     eval_episodes: 10       # per task; paper: 50
 figures:                  # the paper's figures at this scale: one seed per sweep point
   seeds: [0]
