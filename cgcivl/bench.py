@@ -27,13 +27,18 @@ import numpy as np
 from cgcivl import config as C
 from cgcivl import io, nets, sampling
 
-SIZES = {
-    # name: overrides on OGBench's defaults (paper = OGBench's published sizes, batch 1024; default = the
-    # default config's sizes, config/config.yaml)
-    "smoke": {"batch_size": 256, "value_hidden_dims": [64, 64], "actor_hidden_dims": [64, 64], "latent_dim": 64},
-    "default": {"batch_size": 256, "value_hidden_dims": [256, 256], "actor_hidden_dims": [256, 256]},
-    "paper": {},
-}
+SIZE_KEYS = ("batch_size", "value_hidden_dims", "actor_hidden_dims", "latent_dim")
+
+
+def config_sizes(name: str) -> dict:
+    """The network and batch sizes a config file sets for every method (`overrides.all`)."""
+    overrides = C.load(C.CONFIG_DIR / name)["overrides"].get("all", {})
+    return {k: overrides[k] for k in SIZE_KEYS if k in overrides}
+
+
+# name: overrides on OGBench's defaults, read from the config of that scale (paper = OGBench's published
+# sizes, batch 1024; CGCIVL's from the paper)
+SIZES = {"smoke": config_sizes("smoke.yaml"), "default": config_sizes("config.yaml"), "paper": {}}
 CHUNK_STEPS = {"smoke": 200, "default": 100, "paper": 10}  # updates per timed chunk
 
 

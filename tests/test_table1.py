@@ -148,3 +148,19 @@ def test_provenance_refuses_an_unfinished_run(tmp_path):
     with pytest.raises(FileNotFoundError, match="run.json"):
         write_provenance([path], final_evals=1, config={}, out_dir=tmp_path / "out")
     assert not (tmp_path / "out" / "runs.csv").exists()
+
+
+def test_orderings_compare_ours_with_the_paper(tmp_path):
+    ds = "pointmaze-large-stitch-v0"  # paper: CGCIVL 98 > QRL 84 > HIQL 13 > GCIVL 12
+    ours = {"cgcivl": [1, 1, 1, 0, 0], "qrl": [1, 1, 1, 1, 0], "hiql": [1, 0, 0, 0, 0], "gcivl": [1, 0, 0, 0, 0]}
+    paths = [synthetic_run(tmp_path, m, ds, 0, {10: r}) for m, r in ours.items()]
+    frame = write_table1(paths, final_evals=1, out_prefix=tmp_path / "t1", title="t")
+    from cgcivl.report.table1 import orderings
+    row = orderings(frame).set_index("dataset").loc[ds]
+    assert row.paper_order == "CGCIVL > QRL > HIQL > GCIVL"
+    assert row.our_order == "QRL > CGCIVL > GCIVL = HIQL" and not row.same_order
+    assert row.cgcivl_beats_qrl == "paper yes / ours no" and row.cgcivl_beats_gcivl == "paper yes / ours yes"
+    assert "## Orderings" in (tmp_path / "t1.md").read_text()
+    # rows where one of the four did not run are left out
+    assert orderings(frame[frame.method != "qrl"]).empty
+    assert orderings(frame.assign(status=np.where(frame.method == "hiql", "not run", frame.status))).empty

@@ -96,6 +96,35 @@ def table1_frame(eval_paths, final_evals: int) -> pd.DataFrame:
     return frame[COLUMNS].reset_index(drop=True)
 
 
+ORDERED_METHODS = ["cgcivl", "gcivl", "hiql", "qrl"]  # the comparison the paper's claim rests on
+
+
+def _order(means: pd.Series) -> str:
+    """'CGCIVL > QRL > HIQL = GCIVL': methods by mean, ties (equal rounded means) marked '='."""
+    ranked = means.round(1).sort_values(ascending=False, kind="stable")
+    text = METHOD_LABELS[ranked.index[0]]
+    for prev, (method, value) in zip(ranked.to_numpy(), list(ranked.items())[1:]):
+        text += (" = " if value == prev else " > ") + METHOD_LABELS[method]
+    return text
+
+
+def orderings(frame: pd.DataFrame, methods=ORDERED_METHODS) -> pd.DataFrame:
+    """Per dataset row where all `methods` ran: the paper's order and ours, whether they agree, and for
+    each other method whether CGCIVL beats it in both (the paper's claim, pair by pair)."""
+    rows = []
+    for dataset, cells in frame[frame["row"] == "dataset"].groupby("dataset", sort=False):
+        cells = cells.set_index("method").reindex(methods)
+        if not (cells["status"] == "run").all():
+            continue
+        ours, paper = _order(cells["success_mean"]), _order(cells["paper_mean"])
+        row = {"dataset": dataset, "paper_order": paper, "our_order": ours, "same_order": ours == paper}
+        for other in methods[1:]:
+            row[f"cgcivl_beats_{other}"] = "paper {} / ours {}".format(
+                *("yes" if cells.loc["cgcivl", c] > cells.loc[other, c] else "no" for c in ("paper_mean", "success_mean")))
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
 def iqm_frame(eval_paths, final_evals: int, reps: int = 2000) -> pd.DataFrame:
     """Per method: IQM of all its default runs (percent) and a 95% stratified-bootstrap interval."""
     runs = default_runs(eval_paths, final_evals)
@@ -158,6 +187,16 @@ def to_markdown(frame: pd.DataFrame, iqm_table: pd.DataFrame, title: str) -> str
         else:
             lines.append(f"| {METHOD_LABELS[r.method]} | {r.n_runs} | {r.n_datasets} | {r.iqm:.1f} | "
                          f"[{r.ci_low:.1f}, {r.ci_high:.1f}] | {r.mean:.1f} |")
+    order = orderings(frame)
+    if len(order):
+        lines += ["", "## Orderings", "",
+                  "CGCIVL, GCIVL, HIQL and QRL by mean success per dataset (ties: equal to one decimal), and "
+                  "whether CGCIVL beats each of the others, in the paper and here.", "",
+                  "| Dataset | Paper | Ours | Same order | CGCIVL > GCIVL | CGCIVL > HIQL | CGCIVL > QRL |",
+                  "|---|---|---|---|---|---|---|"]
+        for r in order.itertuples():
+            lines.append(f"| {r.dataset} | {r.paper_order} | {r.our_order} | {'yes' if r.same_order else 'no'} | "
+                         f"{r.cgcivl_beats_gcivl} | {r.cgcivl_beats_hiql} | {r.cgcivl_beats_qrl} |")
     return "\n".join(lines) + "\n"
 
 
