@@ -30,12 +30,11 @@ def run_record(eval_path) -> dict:
     return json.loads(path.read_text())
 
 
-def runs_frame(eval_paths, final_evals: int) -> pd.DataFrame:
+def runs_frame(eval_paths, records: list[dict], final_evals: int) -> pd.DataFrame:
     """One row per run: its cell, final success (%), train steps, timings and commit."""
     success = final_successes(load_evals(eval_paths), final_evals)
     rows = []
-    for path in eval_paths:
-        record = run_record(path)
+    for record in records:
         rows.append({**{k: record["cell"][k] for k in KEYS},
                      "train_steps": record["hyperparameters"]["train_steps"],
                      **{k: record[k] for k in TIMINGS},
@@ -45,10 +44,8 @@ def runs_frame(eval_paths, final_evals: int) -> pd.DataFrame:
     return frame.sort_values(KEYS).reset_index(drop=True)
 
 
-def provenance(eval_paths, config: dict) -> dict:
+def provenance(records: list[dict], config: dict) -> dict:
     """The config of this report and what its runs recorded of themselves, deduplicated."""
-    records = [run_record(p) for p in eval_paths]
-
     def distinct(key):
         return sorted({json.dumps(r[key], sort_keys=True) for r in records})
 
@@ -69,8 +66,9 @@ def provenance(eval_paths, config: dict) -> dict:
 def write_provenance(eval_paths, final_evals: int, config: dict, out_dir) -> pd.DataFrame:
     """runs.csv and provenance.json in out_dir, each written atomically."""
     out_dir = Path(out_dir)
-    frame = runs_frame(eval_paths, final_evals)
+    records = [run_record(p) for p in eval_paths]  # read once, before anything is written
+    frame = runs_frame(eval_paths, records, final_evals)
     with io.atomic_path(out_dir / "runs.csv") as tmp:
         frame.to_csv(tmp, index=False, float_format="%.4f")
-    io.save_json(out_dir / "provenance.json", provenance(eval_paths, config))
+    io.save_json(out_dir / "provenance.json", provenance(records, config))
     return frame

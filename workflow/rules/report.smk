@@ -21,12 +21,15 @@ rule table1:
         "../scripts/table1.py"
 
 
+REPORTED_CELLS = C.all_cells(config)  # Table 1's and the figures' cells
+
+
 rule provenance:
     # Every run the tables and figures read (Table 1's cells and the figures'), one row each, and what
     # those runs recorded of themselves: config, commits, package versions, machines, compute time.
     input:
-        evals=[f"{RESULTS}/{cell.run_dir}/eval.parquet" for cell in C.all_cells(config)],
-        runs=[f"{RESULTS}/{cell.run_dir}/run.json" for cell in C.all_cells(config)],
+        evals=[f"{RESULTS}/{cell.run_dir}/eval.parquet" for cell in REPORTED_CELLS],
+        runs=[f"{RESULTS}/{cell.run_dir}/run.json" for cell in REPORTED_CELLS],
     output:
         runs=f"{FIGS}/runs.csv",
         provenance=f"{FIGS}/provenance.json",
