@@ -127,6 +127,14 @@ def train_cell(cell: Cell, hp: dict, dataset_path, out_dir, config_hash: str = "
     return train_cells([cell], hp, dataset_path, [out_dir], config_hash, show_progress, checkpoint_interval)[0]
 
 
+def use_compile_cache(directory) -> None:
+    """Keep XLA's compiled programs on disk in `directory`. Compilation is most of a short job's time (a
+    CGCIVL smoke run: ~10 s of ~25 s); a job whose programs were compiled before (another seed of the same
+    cell, a re-run) loads them instead. JAX keys an entry by the program, the XLA flags and the device, so
+    a hit is the executable a fresh compile would give, and the numbers are the same."""
+    jax.config.update("jax_compilation_cache_dir", str(directory))
+
+
 _ANNOUNCED = []
 
 

@@ -106,7 +106,8 @@ def test_smoke_workflow_end_to_end(workdir):
     summary = pd.read_csv(workdir / "sec3.csv")
     assert set(summary.value) == {"V_theta_v", "V_theta_d"} and "unconnected" in set(summary.pair_class)
 
-    # Same config and seed again: byte-identical Parquet.
+    # Same config and seed again: byte-identical Parquet, the update now loaded from the compile cache.
+    assert any((workdir / "results" / "smoke" / "jax_cache").iterdir())
     first = (run_dir / "eval.parquet").read_bytes(), (run_dir / "train.parquet").read_bytes()
     finished = run["finished"], run["wall_time_s"]
     snakemake(workdir, "--cores", "2", "--configfile", "config/smoke.yaml", "--forcerun", "train",

@@ -115,6 +115,13 @@ properties:
           measured in BENCHMARKS.md); per-seed files as with one job per seed, equal to float precision
         type: boolean
         default: false
+      compile_cache:
+        description: >
+          keep XLA's compiled programs in results/<name>/jax_cache, so a job whose update was compiled
+          before (another seed, a re-run) loads it instead of compiling again; the same executable, so
+          the same numbers
+        type: boolean
+        default: true
       train_threads:
         description: CPU threads per training job (XLA intra-op threads)
         type: integer
