@@ -40,6 +40,17 @@ def final_successes(evals: pd.DataFrame, final_evals: int) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=keys + ["success"])
 
 
+def learning_curves(evals: pd.DataFrame) -> pd.DataFrame:
+    """Success (%) at every evaluation step: per run the mean over tasks (weighted equally), then mean and
+    std (ddof 0, as in Table 1) over seeds, one row per method, dataset, variant and step."""
+    keys = ["method", "dataset", "variant"]
+    per_run = (evals.groupby(keys + ["seed", "step", "task_id"]).success.mean()
+               .groupby(keys + ["seed", "step"]).mean() * 100.0)
+    curves = per_run.groupby(keys + ["step"]).agg(n_seeds="size", success_mean="mean",
+                                                  success_std=lambda x: x.std(ddof=0))
+    return curves.reset_index()
+
+
 def find_runs(results_dir, method=None, dataset=None, variant=None, seed=None) -> list[Path]:
     """eval.parquet of every finished run under results/<name>/, optionally only the matching cells."""
     pattern = "/".join(["runs", method or "*", dataset or "*", variant or "*",
@@ -48,19 +59,22 @@ def find_runs(results_dir, method=None, dataset=None, variant=None, seed=None) -
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description="Per-run final success (%) of the runs under a results folder.")
+    parser = argparse.ArgumentParser(description="Per-run final success (%), or learning curves, of the runs under a results folder.")
     parser.add_argument("results_dir", help="results/<config name>")
     for key in ("method", "dataset", "variant"):
         parser.add_argument(f"--{key}")
     parser.add_argument("--seed", type=int)
     parser.add_argument("--final-evals", type=int, default=3, help="evaluations averaged per run (default 3)")
+    parser.add_argument("--curves", action="store_true",
+                        help="success at every evaluation step (mean and std over seeds), not per-run finals")
     parser.add_argument("--out", help="write the table as CSV here")
     args = parser.parse_args(argv)
     paths = find_runs(args.results_dir, args.method, args.dataset, args.variant, args.seed)
     if not paths:
         print(f"error: no runs under {args.results_dir} match", file=sys.stderr)
         return 2
-    table = final_successes(load_evals(paths), args.final_evals)
+    evals = load_evals(paths)
+    table = learning_curves(evals) if args.curves else final_successes(evals, args.final_evals)
     print(table.to_string(index=False, float_format=lambda x: f"{x:.1f}"))
     if args.out:
         with io.atomic_path(args.out) as tmp:

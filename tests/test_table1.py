@@ -7,7 +7,7 @@ import pytest
 from cgcivl import io
 from cgcivl.report.provenance import write_provenance
 from cgcivl.report.table1 import write_table1
-from cgcivl.results import final_success
+from cgcivl.results import final_success, learning_curves, load_evals
 
 
 def synthetic_run(tmp_path, method, dataset, seed, successes_by_step, variant="default"):
@@ -30,6 +30,16 @@ def test_final_success_uses_last_evaluations(tmp_path):
     assert final_success(frame, 1) == 1.0
     assert final_success(frame, 2) == pytest.approx((0.75 + 1.0) / 2)
     assert final_success(frame, 3) == pytest.approx((0 + 0.75 + 1.0) / 3)
+
+
+def test_learning_curves_average_tasks_then_seeds(tmp_path):
+    ds = "pointmaze-medium-navigate-v0"
+    paths = [synthetic_run(tmp_path, "gcivl", ds, 0, {100: [0, 0], 200: [1, 0.5]}),
+             synthetic_run(tmp_path, "gcivl", ds, 1, {100: [1, 0], 200: [1, 1]})]
+    curves = learning_curves(load_evals(paths)).set_index("step")
+    assert list(curves.n_seeds) == [2, 2]
+    assert curves.success_mean.tolist() == pytest.approx([25.0, 87.5])  # (0, 50) and (75, 100)
+    assert curves.success_std.tolist() == pytest.approx([25.0, 12.5])
 
 
 def test_table_means_stds_paper_and_not_run(tmp_path):
