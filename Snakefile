@@ -36,7 +36,7 @@ FIGURE_RULES = [f for f in C.FIGURES if f in config.get("figures", {})]
 wildcard_constraints:
     dataset="|".join(d.replace(".", r"\.") for d in C.dataset_protocols()),
     method="[a-z]+",
-    variant="[A-Za-z0-9_.]+",
+    variant="[A-Za-z0-9_.-]+",
     seed=r"\d+",
     kind="ant|humanoid",
     task=r"[1-5]",

@@ -230,9 +230,10 @@ def bench_cgcivl_breakdown(size: str = "paper") -> list[dict]:
     parts = {
         "sample_batch": lambda st, b, k: sampling.sample_batch(k, data, batch_spec(agent)),
         "theta_v (Eq. 11+13)": lambda st, b, k: jax.grad(lambda v: agent.value_loss(
-            v, st.target_params["value"], sg(st.params["dist"]), b)[0])(st.params["value"]),
+            {**sg(st.params), **v}, st.target_params["value"], b)[0])(
+            {n: st.params[n] for n in ("goal_rep", "value")}),
         "theta_d (Eq. 12)": lambda st, b, k: jax.grad(lambda d: agent.dist_loss(
-            d, sg(st.params["value"]), b)[0])(st.params["dist"]),
+            d, sg(st.params), b)[0])(st.params["dist"]),
         "policy (Eq. 14+15)": lambda st, b, k: jax.grad(lambda p: agent.actor_loss(
             {**sg(st.params), **p}, sg(st.params), b)[0])({n: st.params[n] for n in ("high_actor", "low_actor")}),
         "whole update": lambda st, b, k: agent.update(st, b),

@@ -26,11 +26,12 @@ CONFIG_DIR = REPO_ROOT / "config"
 SCHEMA_PATH = REPO_ROOT / "workflow" / "schemas" / "config.schema.yaml"
 
 # Run-level keys merged into every cell so that a cell's dict says everything its job depends on.
-RUN_KEYS = ("log_interval", "eval_interval")
+RUN_KEYS = ("log_interval", "eval_interval", "evaluate")
 
 
 # Variants: `default`, or tokens joined by '_' (e.g. `nohf`, `alpha0.5`, `noqd_eta0.1`), each mapping to
-# hyperparameter overrides and the methods it applies to.
+# hyperparameter overrides and the methods it applies to. A config may define further tokens by name
+# (`named_variants`: methods and overrides).
 FLAG_VARIANTS = {
     "nohf": ({"cgcivl"}, {"hierarchical": False}),
     "noqd": ({"cgcivl"}, {"quasimetric_distillation": False}),
@@ -164,8 +165,17 @@ def check_semantics(cfg: dict) -> None:
             sac.check_hp(expert_hp(cfg, kind))
         except ValueError as err:
             raise ConfigError(f"experts.{kind}: {err}") from None
+    for name, spec in (cfg.get("named_variants") or {}).items():
+        if name in FLAG_VARIANTS or re.fullmatch(r"([a-z]+)(\d+(?:\.\d+)?)", name) or name == "default":
+            raise ConfigError(f"named_variants.{name}: the name is taken by a built-in variant part; "
+                              f"choose another (built-in: default, {sorted(FLAG_VARIANTS)}, <prefix><number>)")
+        for method in spec["methods"]:
+            unknown = sorted(set(spec["overrides"]) - set(defaults[method]))
+            if unknown:
+                raise ConfigError(f"named_variants.{name}.overrides: {unknown} are not hyperparameters of "
+                                  f"{method}; allowed: {sorted(defaults[method])}")
     for variant in cfg["variants"]:
-        applies = parse_variant(variant)[0]
+        applies = parse_variant(variant, cfg)[0]
         if not applies & set(cfg["methods"]):
             raise ConfigError(f"variant {variant!r} applies to {sorted(applies)}, none of methods {cfg['methods']}")
     for fig in FIGURES:
@@ -173,7 +183,7 @@ def check_semantics(cfg: dict) -> None:
             if cell.dataset not in dataset_protocols():
                 raise ConfigError(f"figures.{fig}: unknown dataset {cell.dataset!r}; allowed: "
                                   f"{sorted(dataset_protocols())}")
-            if cell.method not in parse_variant(cell.variant)[0]:
+            if cell.method not in parse_variant(cell.variant, cfg)[0]:
                 raise ConfigError(f"figures.{fig}: variant {cell.variant!r} does not apply to {cell.method}")
     for cell in all_cells(cfg):
         hp = resolve(cfg, cell)
@@ -214,20 +224,22 @@ def load(cfg: dict | str | Path) -> dict:
     return cfg
 
 
-def parse_variant(variant: str) -> tuple[set[str], dict]:
-    """(methods the variant applies to, its hyperparameter overrides); ConfigError if malformed."""
+def parse_variant(variant: str, cfg: dict | None = None) -> tuple[set[str], dict]:
+    """(methods the variant applies to, its hyperparameter overrides); ConfigError if malformed. Tokens
+    are the built-in ones and the config's `named_variants`."""
     if variant == "default":
         return set(agent_defaults()), {}
     methods, overrides = set(agent_defaults()), {}
+    named = (cfg or {}).get("named_variants") or {}
     for token in variant.split("_"):
-        if token in FLAG_VARIANTS:
-            applies, flags = FLAG_VARIANTS[token]
+        if token in FLAG_VARIANTS or token in named:
+            applies, flags = FLAG_VARIANTS.get(token) or (set(named[token]["methods"]), named[token]["overrides"])
             methods &= applies
             overrides.update(flags)
             continue
         match = re.fullmatch(r"([a-z]+)(\d+(?:\.\d+)?)", token)
         if not match or match.group(1) not in VALUE_VARIANTS:
-            allowed = sorted(FLAG_VARIANTS) + [f"{p}<number>" for p in VALUE_VARIANTS]
+            allowed = sorted(FLAG_VARIANTS) + sorted(named) + [f"{p}<number>" for p in VALUE_VARIANTS]
             raise ConfigError(f"variant {variant!r}: unknown part {token!r}; allowed 'default' or parts {allowed} joined by '_'")
         applies, key, (low, high) = VALUE_VARIANTS[match.group(1)]
         value = float(match.group(2))
@@ -268,7 +280,7 @@ def cells(cfg: dict) -> list[Cell]:
 
 
 def _all_table_cells(cfg: dict) -> list[Cell]:
-    applies = {v: parse_variant(v)[0] for v in cfg["variants"]}
+    applies = {v: parse_variant(v, cfg)[0] for v in cfg["variants"]}
     return [
         Cell(method, dataset, variant, seed)
         for method in cfg["methods"]
@@ -333,7 +345,7 @@ def resolve(cfg: dict, cell: Cell) -> dict:
     overrides = cfg.get("overrides", {})
     hp.update({k: v for k, v in overrides.get("all", {}).items() if k in hp})
     hp.update(overrides.get(cell.method, {}))
-    hp.update(parse_variant(cell.variant)[1])
+    hp.update(parse_variant(cell.variant, cfg)[1])
     apply_goal_alphas(hp)
     hp.update({k: cfg["run"][k] for k in RUN_KEYS})
     hp["final_evals"] = cfg["eval"]["final_evals"]

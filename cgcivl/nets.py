@@ -230,7 +230,8 @@ def length_normalize(x):
 
 
 class GoalRep(nn.Module):
-    """HIQL's subgoal representation phi([s; g]): an MLP to `rep_dim`, length-normalised."""
+    """HIQL's subgoal representation phi([s; g]): an MLP to `rep_dim`, length-normalised (its value network
+    reads [s; phi([s; g])]: agents.hiql.SubgoalRepValue)."""
     hidden_dims: Sequence[int]
     rep_dim: int
     layer_norm: bool = True
@@ -240,22 +241,3 @@ class GoalRep(nn.Module):
         x = MLP((*self.hidden_dims, self.rep_dim), activate_final=False, layer_norm=self.layer_norm)(
             jnp.concatenate([observations, goals], axis=-1))
         return length_normalize(x)
-
-
-class RepGCValue(nn.Module):
-    """V(s, g) = MLP([s; phi([s; g])]), a twin ensemble over the MLP, with its own goal representation phi
-    (HIQL's value; the low-level actor reads the same phi)."""
-    hidden_dims: Sequence[int]
-    rep_dim: int
-    layer_norm: bool = True
-    num_ensemble: int = 2
-
-    def setup(self):
-        self.goal_rep = GoalRep(self.hidden_dims, self.rep_dim, self.layer_norm)
-        self.value = GCValue(self.hidden_dims, self.layer_norm, self.num_ensemble)
-
-    def rep(self, observations, goals):
-        return self.goal_rep(observations, goals)
-
-    def __call__(self, observations, goals):
-        return self.value(observations, self.goal_rep(observations, goals))

@@ -21,7 +21,7 @@ from tqdm import tqdm
 
 from cgcivl import io, sampling
 from cgcivl.data import format as fmt
-from cgcivl.results import final_success
+from cgcivl.results import EVAL_COLUMNS, final_success
 from cgcivl.agents import batch_spec, make_agent
 from cgcivl.config import Cell
 from cgcivl.evaluate import Evaluator
@@ -169,7 +169,8 @@ def train_cells(cells: list[Cell], hp: dict, dataset_path, out_dirs, config_hash
     out_dirs = [Path(d) for d in out_dirs]
     start = time.perf_counter()
     cell0 = cells[0]
-    evaluator = Evaluator(cell0.dataset, hp["eval_episodes"], hp["eval_tasks"])
+    evaluate = hp.get("evaluate", True)  # false: train only (runs that choose settings by value accuracy)
+    evaluator = Evaluator(cell0.dataset, hp["eval_episodes"] if evaluate else 1, hp["eval_tasks"])
     env = evaluator.envs[0]
     fmt.validate_file(dataset_path, ob_dim=env.observation_space.shape[0], act_dim=env.action_space.shape[0])
     data = sampling.load(dataset_path)
@@ -213,7 +214,7 @@ def train_cells(cells: list[Cell], hp: dict, dataset_path, out_dirs, config_hash
                 prog["train_time"] += elapsed / len(cells)
                 prog["train_rows"].append({"step": step, **row})
             bar.update(hp["log_interval"])
-            if step % hp["eval_interval"] == 0:
+            if evaluate and step % hp["eval_interval"] == 0:
                 for i, cell, prog in zip(seeds, cells, progress):
                     t0 = time.perf_counter()
                     params = _seed_slice(state.params, i)
@@ -228,14 +229,14 @@ def train_cells(cells: list[Cell], hp: dict, dataset_path, out_dirs, config_hash
     runs = []
     for i, cell, out_dir, prog in zip(seeds, cells, out_dirs, progress):
         ids = {"method": cell.method, "dataset": cell.dataset, "variant": cell.variant, "seed": cell.seed}
-        eval_frame = pd.DataFrame([{**ids, **r} for r in prog["eval_rows"]])
+        eval_frame = pd.DataFrame([{**ids, **r} for r in prog["eval_rows"]], columns=EVAL_COLUMNS)
         meta = {"cell": ids, "hyperparameters": hp, "config_hash": config_hash, **io.provenance()}
         params = jax.device_get(_seed_slice(state.params, i))
         io.save_bytes(out_dir / "params.msgpack", flax.serialization.to_bytes(params))
         io.save_parquet(out_dir / "train.parquet", pd.DataFrame(prog["train_rows"]), meta)
         io.save_parquet(out_dir / "eval.parquet", eval_frame, meta)
         run = {**meta, "dataset_path": str(Path(dataset_path).resolve()),
-               "final_success": final_success(eval_frame, hp["final_evals"]),
+               "final_success": final_success(eval_frame, hp["final_evals"]) if evaluate else None,
                "wall_time_s": time.perf_counter() - start, "compile_time_s": compile_time,
                "train_time_s": prog["train_time"], "eval_time_s": prog["eval_time"],
                "resumed_from_step": done_steps or None, "seeds_in_process": len(cells),

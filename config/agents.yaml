@@ -180,6 +180,7 @@ cgcivl:
   penalty_phi_offset: 5.0   # o: slope sigmoid(5) ~ 0.99 near V = 0, i.e. eta per pair, as in Eq. 12
   distill_mask_low: 0.0     # mask band on V_v - V_d: V_d may sit up to one step (reward 1) below V_v
   distill_mask_high: 1.0    #   without being pulled back, so distillation does not undo the penalty
+  dist_value: neg_distance  # V_d = f(d): neg_distance -d (Eq. 7's V = -d), or discounted -(1 - gamma^d) / (1 - gamma)
   policy_value: theta_v     # advantages for Eq. 14/15 from V_theta_v (Section 4.3.2), or theta_d
   flat_alpha: 10.0          # `nohf`'s flat AWR temperature: GCIVL's (OGBench's tuned value for the same advantage)
   hierarchical: true        # false = the `nohf` ablation

@@ -111,15 +111,59 @@ def test_gcbc_clones_actions(chain):
 
 @pytest.mark.parametrize("method", ["gciql", "hiql"])
 def test_values_approach_minus_discounted_distance(chain, method):
+    """After 3000 steps, at five checkpoints 250 steps apart: the worst pair's error is below 0.6 at the
+    median checkpoint. (At lr 1e-3 a single checkpoint can catch a transient spike, and HIQL, whose TD
+    targets read the online phi as in OGBench, has more of them than a lagged copy would.)"""
     discount = 0.95
     agent, state, _ = train(method, 3000, chain, discount=discount, value_p_curgoal=0.2, value_p_trajgoal=0.8,
                             value_p_randomgoal=0.0, value_geom_sample=False, tau=0.05)
+    chunk = jax.jit(functools.partial(train_chunk, agent, batch_spec(agent), 250))
     i, j, obs, goals = pairs()
-    v = agent.v(state.params["value"], obs, goals) if method == "gciql" else agent.value(state.params["value"], obs, goals).mean(0)
     truth = -(1 - discount ** (j - i)) / (1 - discount)
-    assert np.abs(np.asarray(v) - truth).max() < 0.6
-    if method == "hiql":
-        np.testing.assert_allclose(agent.act(state.params, obs, goals, jax.random.PRNGKey(0)), 1.0, atol=0.1)
+    values = lambda st: agent.v(st.params["value"], obs, goals) if method == "gciql" else agent.goal_values(  # noqa: E731
+        st.params, obs, goals)["V"]
+    key, worst, worst_action = jax.random.PRNGKey(2), [], []
+    for _ in range(5):
+        worst.append(float(np.abs(np.asarray(values(state)) - truth).max()))
+        worst_action.append(float(np.abs(np.asarray(agent.act(state.params, obs, goals, key)) - 1.0).max()))
+        state, key, _ = chunk(state, key, chain)
+    assert np.median(worst) < 0.6, worst
+    if method == "hiql":  # every dataset action is +1; the hierarchy must reproduce it
+        assert np.median(worst_action) < 0.1, worst_action
+
+
+def test_hiql_target_is_the_value_mlp_on_the_online_phi(chain):
+    """OGBench's HIQL: one phi (goal_rep), shared by the value, its target and the low actor; the target is a
+    Polyak copy of the value MLP only, so TD targets move with the online phi and not with the online MLP."""
+    from cgcivl.agents.gcivl import expectile_td_loss
+    from cgcivl.agents.hiql import rep_value_td_loss
+
+    agent = make_agent("hiql", small_hp("hiql", tau=0.0), action_dim=1)
+    state = agent.init(jax.random.PRNGKey(0), chain.observations[:1], chain.observations[:1])
+    assert set(state.params) == {"goal_rep", "value", "high_actor", "low_actor"}
+    assert set(state.target_params) == {"value"}
+    same_tree = jax.tree_util.tree_structure
+    assert same_tree(state.target_params["value"]) == same_tree(state.params["value"])  # the MLP, no phi
+    batch = sampling.sample_batch(jax.random.PRNGKey(1), chain, batch_spec(agent))
+    after, _ = jax.jit(agent.update)(state, batch)
+    jax.tree_util.tree_map(np.testing.assert_array_equal, after.target_params, state.target_params)  # tau = 0
+
+    _, _, obs, goals = pairs()
+    nudge = lambda tree: jax.tree_util.tree_map(lambda x: x + 0.05, tree)  # noqa: E731
+    target = lambda params: np.asarray(agent.target_value(params, after.target_params, obs, goals))  # noqa: E731
+    base = target(after.params)
+    assert np.abs(target({**after.params, "goal_rep": nudge(after.params["goal_rep"])}) - base).max() > 1e-3
+    np.testing.assert_array_equal(target({**after.params, "value": nudge(after.params["value"])}), base)
+    # and the TD loss is built from exactly these targets
+    hp = agent.hp
+    loss, v = rep_value_td_loss(agent.value_net, after.params, after.target_params["value"], batch,
+                                hp["discount"], hp["expectile"])
+    expected = expectile_td_loss(
+        agent.value(after.params, batch["observations"], batch["value_goals"]),
+        agent.target_value(after.params, after.target_params, batch["observations"], batch["value_goals"]),
+        agent.target_value(after.params, after.target_params, batch["next_observations"], batch["value_goals"]),
+        batch["rewards"], batch["masks"], hp["discount"], hp["expectile"])
+    assert float(loss) == pytest.approx(float(expected), rel=1e-6)
 
 
 def test_qrl_learns_step_distances(chain):

@@ -10,7 +10,7 @@ import pytest
 from cgcivl import config as C
 from cgcivl import sampling
 from cgcivl.agents import batch_spec, make_agent
-from cgcivl.agents.cgcivl import distillation_loss, penalty_phi
+from cgcivl.agents.cgcivl import distance_to_value, distillation_loss, penalty_phi, value_diagnostics
 from cgcivl.agents.policies import awr_regression
 from cgcivl.analysis.pairs import analyse
 from cgcivl.train import train_chunk
@@ -57,11 +57,21 @@ def test_distillation_loss_masks_the_band():
     assert float(loss) == pytest.approx((0.25 + 1.0 + 0.0 + 4.0) / 4)
 
 
+class StubRepValue:
+    """V_v(s, g) = -|g - s| * [1, 2] (twin) minus an offset: the `goal_rep` parameter, so the online phi
+    (not the target MLP) is what a target value reads."""
+    def __call__(self, rep_params, mlp_params, o, g):
+        return -jnp.abs(g - o)[:, 0] * jnp.array([[1.0], [2.0]]) - rep_params
+
+
 def stub_values(agent):
-    """Replace both value heads by known functions of (s, g) (1-d): V_v = (-|g - s| * [1, 2]) and
+    """Replace both value heads by known functions of (s, g) (1-d): V_v as StubRepValue and
     V_d = -2 |g - s|, so every term of Eq. 12 and 13 can be computed by hand."""
-    agent.v_theta_v = lambda p, o, g: -jnp.abs(g - o)[:, 0] * jnp.array([[1.0], [2.0]]) - p  # p: offset
+    agent.value_net = StubRepValue()
     agent.v_theta_d = lambda p, o, g: -2.0 * jnp.abs(g - o)[:, 0] - p
+
+
+ZERO = {"goal_rep": 0.0, "value": 0.0, "dist": 0.0}
 
 
 def test_eq12_and_eq13_on_a_hand_computed_batch():
@@ -76,18 +86,62 @@ def test_eq12_and_eq13_on_a_hand_computed_batch():
     # TD: member i: q = r + 0.5 m V_i(s', g) = (-1 + 0, 0) for both members (s' = g on row 0), v_i(s, g) =
     # (-1, 0) * (1, 2) -> diffs (0, 0) and (1, 0); expectile 0.5 weighs all by 0.5: 0 + 0.5 * 0.5 = 0.25.
     # Align: V_v(s, g') = (-3, -1) * (1, 2), V_d(s, g') = (-6, -2): (9 + 1) / 2 + (0 + 0) / 2 = 5, times rho.
-    loss, info = agent.value_loss(0.0, 0.0, 0.0, batch)
+    loss, info, v_v = agent.value_loss(ZERO, 0.0, batch)
     assert float(info["td_loss"]) == pytest.approx(0.25)
     assert float(info["align_loss"]) == pytest.approx(0.5 * 5.0)
     assert float(loss) == pytest.approx(0.25 + 2.5)
+    np.testing.assert_allclose(v_v["random"], [-4.5, -1.5])
     # theta_d (Eq. 12): target mean_i V_v(s, g_d) = (-2, 0) * 1.5 = (-3, 0), V_d = (-4, 0): errors (1, 0);
     # an empty-width band [0, 0] masks the exact pair: distill = (1 + 0) / 2 with half masked. Penalty,
     # phi linear: eta * mean V_d(s, g') = 0.1 * (-6 - 2) / 2 = -0.4.
-    d_loss, d_info = agent.dist_loss(0.0, 0.0, batch)
+    d_loss, d_info, v_d, _ = agent.dist_loss(0.0, ZERO, batch)
     assert float(d_info["distill_loss"]) == pytest.approx(0.5)
     assert float(d_info["distill_masked"]) == pytest.approx(0.5)
     assert float(d_info["penalty_loss"]) == pytest.approx(-0.4)
     assert float(d_loss) == pytest.approx(0.1)
+    np.testing.assert_allclose(v_d["random"], [-6.0, -2.0])
+
+
+def test_td_targets_read_the_online_phi():
+    """Eq. 11's targets: the target MLP on the *online* phi. With the stub, phi's parameter is an offset on
+    every value: shifting it by 1 moves V(s', g) and V(s, g) of the target by 1 too, so the TD loss of an
+    offset online network equals that of a zero one shifted the same way (here: unchanged targets would
+    leave the online values 1 below them)."""
+    hp = hp_for(discount=0.5, expectile=0.5, rho=0.0)
+    agent = make_agent("cgcivl", hp, action_dim=1)
+    stub_values(agent)
+    batch = {k: jnp.array(v)[:, None] for k, v in dict(observations=[0.0], next_observations=[1.0],
+             value_goals=[3.0], random_goals=[3.0], distill_goals=[3.0]).items()}
+    batch["rewards"], batch["masks"] = jnp.array([-1.0]), jnp.array([1.0])
+    td = lambda params: float(agent.value_loss(params, 0.0, batch)[1]["td_loss"])  # noqa: E731
+    # q_i = -1 + 0.5 V_i(s'=1, g=3) - offset/2 ... computed: V_i(s', g) = -2 c_i - o, V_i(s, g) = -3 c_i - o,
+    # c = (1, 2): diffs q - v = -1 + 0.5 (-2 c - o) + 3 c + o = -1 + 2 c + o / 2.
+    for o in (0.0, 1.0):
+        expected = sum(0.5 * (-1 + 2 * c + o / 2) ** 2 for c in (1.0, 2.0))
+        assert td({**ZERO, "goal_rep": o}) == pytest.approx(expected)
+
+
+def test_value_diagnostics_by_goal_set():
+    v_v = {"td": jnp.array([-10.0, -101.0]), "random": jnp.array([-50.0, -120.0])}
+    v_d = {"td": jnp.array([-10.5, -99.0]), "random": jnp.array([-40.0, -130.0])}
+    out = {k: float(v) for k, v in value_diagnostics(v_v, v_d, -100.0, 0.0, 1.0).items()}
+    assert out == pytest.approx({"vv_below_floor_td": 0.5, "vv_below_floor_random": 0.5, "gap_td": (0.5 - 2) / 2,
+                                 "gap_random": 0.0, "in_band_td": 0.5, "in_band_random": 0.0,
+                                 "vd_below_floor_td": 0.0, "vd_below_floor_random": 0.5})
+
+
+def test_discounted_dist_value_is_bounded_and_a_quasimetric_value():
+    d = jnp.array([0.0, 1.0, 10.0, 1e4])
+    v = np.asarray(distance_to_value(d, "discounted", 0.99))
+    np.testing.assert_allclose(v[:3], [0.0, -1.0, -(1 - 0.99**10) / 0.01], rtol=1e-5)
+    assert v[-1] >= -100.0 and v[-1] == pytest.approx(-100.0)
+    # -V(d) is subadditive, so the triangle inequality of d carries over to -V
+    a, b = np.meshgrid(np.linspace(0, 500, 51), np.linspace(0, 500, 51))
+    f = lambda x: -np.asarray(distance_to_value(jnp.asarray(x), "discounted", 0.99))  # noqa: E731
+    assert (f(a + b) <= f(a) + f(b) + 1e-4).all()
+    np.testing.assert_array_equal(distance_to_value(d, "neg_distance", 0.99), -d)
+    with pytest.raises(ValueError, match="allowed"):
+        distance_to_value(d, "log", 0.99)
 
 
 def test_noqd_penalises_v_theta_v_directly():
@@ -97,7 +151,7 @@ def test_noqd_penalises_v_theta_v_directly():
     batch = {k: jnp.array(v)[:, None] for k, v in dict(observations=[0.0, 1.0], next_observations=[1.0, 2.0],
              value_goals=[1.0, 1.0], random_goals=[3.0, 0.0]).items()}
     batch["rewards"], batch["masks"] = jnp.array([-1.0, 0.0]), jnp.array([1.0, 0.0])
-    loss, info = agent.value_loss(0.0, 0.0, None, batch)
+    loss, info, _ = agent.value_loss(ZERO, 0.0, batch)
     # Penalty: eta * sum_i mean_b V_i(s, g') = 0.1 * ((-3 - 1) / 2 + (-6 - 2) / 2) = -0.6
     assert float(info["penalty_loss"]) == pytest.approx(-0.6)
     assert float(loss) == pytest.approx(0.25 - 0.6)
@@ -140,9 +194,9 @@ def test_quasimetric_head_satisfies_triangle_inequality_after_training(chain):
     assert (d(x, y) >= 0).all() and np.allclose(d(x, x), 0.0, atol=1e-5)
 
 
-@pytest.mark.parametrize("variant, params", [("default", {"value", "dist", "high_actor", "low_actor"}),
-                                             ("nohf", {"value", "dist", "actor"}),
-                                             ("noqd", {"value", "high_actor", "low_actor"})])
+@pytest.mark.parametrize("variant, params", [("default", {"goal_rep", "value", "dist", "high_actor", "low_actor"}),
+                                             ("nohf", {"goal_rep", "value", "dist", "actor"}),
+                                             ("noqd", {"goal_rep", "value", "high_actor", "low_actor"})])
 def test_variants_build_the_ablated_agent(chain, variant, params):
     cfg = C.load(REPO / "config" / "smoke.yaml")
     cfg["variants"] = [variant]

@@ -2,13 +2,18 @@
 
 Two value networks (Section 4.3.1, quasimetric distillation):
   theta_v  unconstrained twin V_v(s, g) on [s; phi([s; g])] (HIQL's value, with its subgoal representation
-           phi), trained by Eq. (13): expectile TD (Eq. 11) on goals from p_m^alpha, plus
+           phi; the target network copies the value MLP only and reads the online phi, as OGBench's HIQL),
+           trained by Eq. (13): expectile TD (Eq. 11) on goals from p_m^alpha, plus
            rho * E_{g' ~ p_rand}[(V_v(s, g') - V_d(s, g'))^2] aligning it to the conservative V_d.
-  theta_d  quasimetric V_d(s, g) = -d_theta(s, g), an IQE head on an MLP encoder, trained by Eq. (12):
+  theta_d  quasimetric V_d(s, g) = f(d_theta(s, g)), d an IQE head on an MLP encoder, trained by Eq. (12):
            distillation E_{g ~ p_m^alpha_d}[(V_v(s, g) - V_d(s, g))^2], masked where the error
            V_v - V_d lies inside [distill_mask_low, distill_mask_high] (Appendix C.2), plus the penalty
-           eta * E_{g' ~ p_rand}[phi(V_d(s, g'))] with phi monotone increasing and convex (Appendix C.2),
-           which pushes the values of random (mostly unconnected) pairs down.
+           eta * E_{g' ~ p_rand}[phi(V_d(s, g'))] with phi monotone increasing and convex in V (Appendix
+           C.2), which pushes the values of random (mostly unconnected) pairs down.
+           f is `dist_value`: 'neg_distance' f(d) = -d (the paper's V = -d, Eq. 7), or 'discounted'
+           f(d) = -(1 - gamma^d) / (1 - gamma), d a distance in steps: bounded below by the discount floor
+           -1 / (1 - gamma) like every discounted value, and still a quasimetric value (f is concave,
+           increasing, f(0) = 0, so -f(d) keeps the triangle inequality).
 Policy (Section 4.3.2): HIQL's hierarchy. High level pi^h(z | s, g) by Eq. (14) with advantage
 V(s_{t+k}, g) - V(s, g); low level pi^l(a | s, z) by Eq. (15) with advantage V(s', s_{t+k}) - V(s, s_{t+k});
 V is V_v (`policy_value: theta_v`, the paper) or V_d.
@@ -22,6 +27,10 @@ Goal distributions (Eq. 4): with c = value_p_curgoal, TD goals are the current s
 state of the same trajectory with prob (1 - c) * goal_alpha, a random dataset state with (1 - c) * (1 -
 goal_alpha); distillation goals the same with alpha_d (config.py resolves these into value_p_* and
 distill_p_*).
+
+Diagnostics (train.parquet, per goal set k in td / distill / random): gap_k = mean(V_v - V_d), in_band_k =
+share of pairs whose V_v - V_d lies in the mask band, vv_below_floor_k and vd_below_floor_k = share of
+values below -1 / (1 - gamma).
 """
 from __future__ import annotations
 
@@ -33,9 +42,11 @@ import optax
 
 from cgcivl import nets
 from cgcivl.agents.common import State, apply_gradients, init_state
-from cgcivl.agents.gcivl import expectile_td_loss
+from cgcivl.agents.hiql import SubgoalRepValue, rep_value_td_loss
 from cgcivl.agents.policies import FlatAWR, Hierarchical
 from cgcivl.sampling import GoalSpec
+
+DIST_VALUES = ("neg_distance", "discounted")
 
 
 def penalty_phi(v, kind: str, scale: float, offset: float):
@@ -50,12 +61,43 @@ def penalty_phi(v, kind: str, scale: float, offset: float):
     raise ValueError(f"penalty_phi {kind!r}: allowed 'softplus', 'linear'")
 
 
-def distillation_loss(v_target, v_d, mask_low: float, mask_high: float):
+def distance_to_value(d, form: str, discount: float):
+    """V_d from the quasimetric distance d >= 0 (see the module docstring for the two forms)."""
+    if form == "neg_distance":
+        return -d
+    if form == "discounted":
+        return -(1.0 - jnp.exp(d * jnp.log(discount))) / (1.0 - discount)
+    raise ValueError(f"dist_value {form!r}: allowed {list(DIST_VALUES)}")
+
+
+def in_mask_band(err, mask_low: float | None, mask_high: float | None):
+    """Appendix C.2's mask: the pairs whose error V_v - V_d lies in [mask_low, mask_high] (none when
+    either bound is None, or mask_low > mask_high)."""
+    if mask_low is None or mask_high is None:
+        return jnp.zeros(err.shape, bool)
+    return (err >= mask_low) & (err <= mask_high)
+
+
+def distillation_loss(v_target, v_d, mask_low: float | None, mask_high: float | None):
     """Eq. (12)'s first term: mean of (V_v - V_d)^2, leaving out pairs whose error V_v - V_d lies in
     [mask_low, mask_high] (Appendix C.2's mask). Returns (loss, fraction masked)."""
     err = v_target - v_d
-    masked = (err >= mask_low) & (err <= mask_high)
+    masked = in_mask_band(err, mask_low, mask_high)
     return jnp.mean(jnp.where(masked, 0.0, err**2)), masked.mean()
+
+
+def value_diagnostics(v_v: dict, v_d: dict, floor: float, mask_low: float, mask_high: float) -> dict:
+    """Per goal set: mean(V_v - V_d), share in the mask band, shares of V_v and V_d below `floor`.
+    `v_v`, `v_d`: {goal set: [B] values}; V_d may be missing (noqd)."""
+    out = {}
+    for k, vv in v_v.items():
+        out[f"vv_below_floor_{k}"] = (vv < floor).mean()
+        if k in v_d:
+            gap = vv - v_d[k]
+            out[f"gap_{k}"] = gap.mean()
+            out[f"in_band_{k}"] = in_mask_band(gap, mask_low, mask_high).mean()
+            out[f"vd_below_floor_{k}"] = (v_d[k] < floor).mean()
+    return jax.lax.stop_gradient(out)
 
 
 class CGCIVL:
@@ -64,11 +106,14 @@ class CGCIVL:
             raise ValueError(f"cgcivl policy_value {hp['policy_value']!r}: allowed 'theta_v', 'theta_d'")
         if hp["policy_value"] == "theta_d" and not hp["quasimetric_distillation"]:
             raise ValueError("cgcivl policy_value 'theta_d' needs quasimetric_distillation: true")
+        if hp["dist_value"] not in DIST_VALUES:
+            raise ValueError(f"cgcivl dist_value {hp['dist_value']!r}: allowed {list(DIST_VALUES)}")
         self.hp = hp
         self.qd = hp["quasimetric_distillation"]
         self.hierarchical = hp["hierarchical"]
+        self.floor = -1.0 / (1.0 - hp["discount"])
         dims, actor_dims = tuple(hp["value_hidden_dims"]), tuple(hp["actor_hidden_dims"])
-        self.value_net = nets.RepGCValue(dims, hp["rep_dim"], hp["layer_norm"], num_ensemble=2)
+        self.value_net = SubgoalRepValue(dims, hp["rep_dim"], hp["layer_norm"])
         self.dist_net = nets.GCIQEValue(dims, hp["latent_dim"], hp["iqe_dim_per_component"], hp["layer_norm"])
         if self.hierarchical:
             self.policy = Hierarchical(actor_dims, hp["rep_dim"], action_dim, hp["const_std"], hp["high_alpha"],
@@ -81,27 +126,24 @@ class CGCIVL:
 
     def init(self, key, observations, goals) -> State:
         k_v, k_d, k_pi, k_state = jax.random.split(key, 4)
-        params = {"value": self.value_net.init(k_v, observations, goals)["params"],
-                  **self.policy.init(k_pi, observations, goals)}
+        params = {**self.value_net.init(k_v, observations, goals), **self.policy.init(k_pi, observations, goals)}
         if self.qd:
             params["dist"] = self.dist_net.init(k_d, observations, goals)["params"]
         return init_state(k_state, params, ("value",), self.optimizer)
 
     # --- the two value functions -------------------------------------------------------------------
-    def v_theta_v(self, value_params, observations, goals):
-        """Twin V_v(s, g), shape [2, B]."""
-        return self.value_net.apply({"params": value_params}, observations, goals)
+    def v_theta_v(self, params, observations, goals):
+        """Twin V_v(s, g) of the online network (`params` holds `goal_rep` and `value`), shape [2, B]."""
+        return self.value_net(params["goal_rep"], params["value"], observations, goals)
 
     def v_theta_d(self, dist_params, observations, goals):
-        """V_d(s, g) = -d_theta_d(s, g), shape [B]."""
-        return -self.dist_net.apply({"params": dist_params}, observations, goals)
-
-    def goal_rep(self, value_params, observations, goals):
-        return self.value_net.apply({"params": value_params}, observations, goals, method=nets.RepGCValue.rep)
+        """V_d(s, g) = f(d_theta_d(s, g)), shape [B]."""
+        d = self.dist_net.apply({"params": dist_params}, observations, goals)
+        return distance_to_value(d, self.hp["dist_value"], self.hp["discount"])
 
     def goal_values(self, params, observations, goals) -> dict:
         """V_theta_v (and V_theta_d unless `noqd`), each [B]."""
-        out = {"V_theta_v": self.v_theta_v(params["value"], observations, goals).mean(0)}
+        out = {"V_theta_v": self.v_theta_v(params, observations, goals).mean(0)}
         if self.qd:
             out["V_theta_d"] = self.v_theta_d(params["dist"], observations, goals)
         return out
@@ -114,58 +156,58 @@ class CGCIVL:
         """The value whose advantages extract the policy (no gradient)."""
         if self.hp["policy_value"] == "theta_d":
             return self.v_theta_d(params["dist"], observations, goals)
-        return self.v_theta_v(params["value"], observations, goals).mean(0)
+        return self.v_theta_v(params, observations, goals).mean(0)
 
     # --- losses ---------------------------------------------------------------------------------------
-    def value_loss(self, value_params, target_value_params, dist_params, batch, v_d_rand=None):
-        """Eq. (13) for theta_v; with `noqd`, Eq. (11) plus eta * E[phi(V_v(s, g'))] (Eq. 10 unconstrained).
-        `v_d_rand`: V_theta_d(s, g') if the caller already has it (the theta_d loss computes it too)."""
+    def value_loss(self, params, target_mlp_params, batch, v_d_rand=None):
+        """Eq. (13) for theta_v (phi and the MLP in `params`; V_theta_d from `params['dist']` unless the caller
+        passes `v_d_rand`, and without gradient); with `noqd`, Eq. (11) plus eta * E[phi(V_v(s, g'))] (Eq. 10
+        unconstrained). Returns (loss, info, {goal set: V_v [B]})."""
         hp, obs = self.hp, batch["observations"]
-        next_v_t = self.v_theta_v(target_value_params, batch["next_observations"], batch["value_goals"])
-        v_t = self.v_theta_v(target_value_params, obs, batch["value_goals"])
-        v = self.v_theta_v(value_params, obs, batch["value_goals"])
-        td = expectile_td_loss(v, v_t, next_v_t, batch["rewards"], batch["masks"], hp["discount"], hp["expectile"])
-        v_rand = self.v_theta_v(value_params, obs, batch["random_goals"])  # [2, B]
+        td, v = rep_value_td_loss(self.value_net, params, target_mlp_params, batch, hp["discount"], hp["expectile"])
+        v_rand = self.v_theta_v(params, obs, batch["random_goals"])  # [2, B]
         if self.qd:
             if v_d_rand is None:
-                v_d_rand = self.v_theta_d(dist_params, obs, batch["random_goals"])
-            v_d_rand = jax.lax.stop_gradient(v_d_rand)
-            extra = hp["rho"] * ((v_rand - v_d_rand) ** 2).mean(1).sum()
+                v_d_rand = self.v_theta_d(params["dist"], obs, batch["random_goals"])
+            extra = hp["rho"] * ((v_rand - jax.lax.stop_gradient(v_d_rand)) ** 2).mean(1).sum()
             name = "align_loss"
         else:
             extra = hp["eta"] * self.phi(v_rand).mean(1).sum()
             name = "penalty_loss"
         info = {"td_loss": td, name: extra, "v_mean": v.mean(), "v_random_goal": v_rand.mean()}
-        return td + extra, info
+        return td + extra, info, {"td": v.mean(0), "random": v_rand.mean(0)}
 
-    def dist_loss(self, dist_params, value_params, batch):
-        """Eq. (12) for theta_d: masked distillation of V_v on p_m^alpha_d pairs + eta * E[phi(V_d(s, g'))]."""
+    def dist_loss(self, dist_params, frozen, batch):
+        """Eq. (12) for theta_d: masked distillation of V_v (from `frozen`, no gradient) on p_m^alpha_d pairs
+        + eta * E[phi(V_d(s, g'))]. Returns (loss, info, {goal set: V_d [B]}, V_v on the distillation goals)."""
         hp, obs = self.hp, batch["observations"]
-        v_target = self.v_theta_v(value_params, obs, batch["distill_goals"]).mean(0)
+        v_target = self.v_theta_v(frozen, obs, batch["distill_goals"]).mean(0)
         v_d = self.v_theta_d(dist_params, obs, batch["distill_goals"])
         distill, masked = distillation_loss(v_target, v_d, hp["distill_mask_low"], hp["distill_mask_high"])
         v_d_rand = self.v_theta_d(dist_params, obs, batch["random_goals"])
         penalty = hp["eta"] * self.phi(v_d_rand).mean()
-        return distill + penalty, {"distill_loss": distill, "penalty_loss": penalty, "distill_masked": masked,
-                                   "vd_mean": v_d.mean(), "vd_random_goal": v_d_rand.mean(), "vd_random": v_d_rand}
+        info = {"distill_loss": distill, "penalty_loss": penalty, "distill_masked": masked, "vd_mean": v_d.mean(),
+                "vd_random_goal": v_d_rand.mean()}
+        return distill + penalty, info, {"distill": v_d, "random": v_d_rand}, v_target
 
     def actor_loss(self, params, frozen, batch):
         """Eq. (14) + (15), or the flat AWR of `nohf`, with advantages from the frozen `policy_value`."""
         v_fn = functools.partial(self.policy_v, frozen)
         if not self.hierarchical:
             return self.policy.loss(params, v_fn, batch)
-        return self.policy.loss(params, v_fn, functools.partial(self.goal_rep, frozen["value"]), batch)
+        return self.policy.loss(params, v_fn, functools.partial(self.value_net.rep, frozen["goal_rep"]), batch)
 
     def total_loss(self, params, target_params, batch, rng):
-        frozen = jax.lax.stop_gradient(params)
-        loss, info, v_d_rand = 0.0, {}, None
+        hp, frozen = self.hp, jax.lax.stop_gradient(params)
+        loss, info, v_d, v_v = 0.0, {}, {}, {}
         if self.qd:  # theta_d first: its V_theta_d(s, g') also serves Eq. 13's alignment (no second forward)
-            loss, info = self.dist_loss(params["dist"], frozen["value"], batch)
-            v_d_rand = info.pop("vd_random")
-        v_loss, v_info = self.value_loss(params["value"], target_params["value"], frozen.get("dist"), batch, v_d_rand)
-        loss, info = loss + v_loss, {**info, **v_info}
+            loss, info, v_d, v_v["distill"] = self.dist_loss(params["dist"], frozen, batch)
+            v_d["td"] = self.v_theta_d(frozen["dist"], batch["observations"], batch["value_goals"])  # diagnostics
+        v_loss, v_info, v_v_sets = self.value_loss(params, target_params["value"], batch, v_d.get("random"))
+        v_v.update(v_v_sets)
         a_loss, a_info = self.actor_loss(params, frozen, batch)
-        return loss + a_loss, {**info, **a_info}
+        diagnostics = value_diagnostics(v_v, v_d, self.floor, hp["distill_mask_low"], hp["distill_mask_high"])
+        return loss + v_loss + a_loss, {**info, **v_info, **a_info, **diagnostics}
 
     def update(self, state: State, batch) -> tuple[State, dict]:
         return apply_gradients(state, self.total_loss, batch, self.optimizer, self.hp["tau"])

@@ -3,11 +3,20 @@ and unconnected state-goal pairs.
 
     python -m cgcivl.analysis.pairs --run results/<name>/runs/<method>/<dataset>/<variant>/seed<k>
 
-Ground truth is the dataset's own transition graph. States are discretised into cells (the first `dims`
-coordinates, cell size = the median step length, so one hop is about one step); every transition s -> s'
-is a directed edge cell(s) -> cell(s'). For a pair (s, g): `in_trajectory` if g is a later state of s's
-trajectory, else `connected` if cell(g) is reachable from cell(s), else `unconnected`. The true value is
-V*(s, g) = -(1 - gamma^d) / (1 - gamma) with d the hop distance, and -1 / (1 - gamma) when unreachable.
+Ground truth is the dataset's own transition graph (Definition 3.2). States are discretised into square
+cells (the first `dims` coordinates); every transition s -> s' is a directed edge cell(s) -> cell(s') of
+cost 1. For a pair (s, g): `in_trajectory` if g is a later state of s's trajectory, else `connected` if
+cell(g) is reachable from cell(s), else `unconnected`. The true value is V*(s, g) = -(1 - gamma^d) / (1 -
+gamma) with d the shortest path in steps, and -1 / (1 - gamma) when unreachable.
+
+The cell size decides the answer both ways: a large cell lets a path jump inside a cell for free (too few
+steps), a small one leaves transitions unjoined (detours, pairs that look unconnected). `ground_truth`
+measures the mean distance of the pairs at cell sizes of 2, 1, 1/2, 1/4 and 1/8 median step lengths and
+takes the size where the answer changes least against its neighbours; that change is the truth's stated
+error (`truth_error`, relative). On pointmaze-large-stitch the plateau is at half a median step (REPRODUCTION.md).
+
+The pairs and their truth depend on the dataset only, so they are computed once per dataset
+(`write_ground_truth`, rule `pair_truth`) and every run on it is scored on the same pairs.
 """
 from __future__ import annotations
 
@@ -23,6 +32,7 @@ from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import shortest_path
 
 CLASSES = ("in_trajectory", "connected", "unconnected")
+CELL_FACTORS = (2.0, 1.0, 0.5, 0.25, 0.125)  # candidate cell sizes, in median step lengths
 
 
 def discretise(points: np.ndarray, cell_size: float) -> np.ndarray:
@@ -41,6 +51,12 @@ def cell_graph(obs: np.ndarray, next_obs: np.ndarray, cell_size: float, dims: in
     return src, dst, adjacency
 
 
+def trajectory_ends(terminals: np.ndarray) -> np.ndarray:
+    """Per row, the row of the last transition of its trajectory."""
+    terminal_locs = np.flatnonzero(terminals > 0)
+    return terminal_locs[np.searchsorted(terminal_locs, np.arange(len(terminals)))]
+
+
 def sample_pairs(rng, traj_end: np.ndarray, num_sources: int, goals_per_source: int):
     """Source rows, and per source half future rows of its own trajectory and half uniform random rows."""
     n = len(traj_end)
@@ -52,18 +68,64 @@ def sample_pairs(rng, traj_end: np.ndarray, num_sources: int, goals_per_source: 
     return src, np.concatenate([future, random], axis=1).reshape(-1)
 
 
-def classify_pairs(src, goal, traj_end, cell_of_row, adjacency, discount: float) -> pd.DataFrame:
-    """One row per pair: its class, hop distance and true value."""
+def hop_distances(src, goal, obs, next_obs, cell_size: float, dims: int) -> np.ndarray:
+    """Shortest path in steps from cell(src row) to cell(goal row) over the transition graph; inf if none."""
+    cell_of_row, _, adjacency = cell_graph(obs, next_obs, cell_size, dims)
     sources = np.unique(cell_of_row[src])
     dist = shortest_path(adjacency, directed=True, unweighted=True, indices=sources)
     row_of = {c: i for i, c in enumerate(sources)}
-    hops = dist[[row_of[c] for c in cell_of_row[src]], cell_of_row[goal]]
-    same_traj = (goal >= src) & (goal <= traj_end[src])
+    return dist[[row_of[c] for c in cell_of_row[src]], cell_of_row[goal]]
+
+
+def true_value(hops: np.ndarray, discount: float) -> np.ndarray:
     reachable = np.isfinite(hops)
-    kind = np.where(same_traj, "in_trajectory", np.where(reachable, "connected", "unconnected"))
-    v_true = np.where(reachable, -(1.0 - discount ** np.where(reachable, hops, 0.0)) / (1.0 - discount),
-                      -1.0 / (1.0 - discount))
-    return pd.DataFrame({"source": src, "goal": goal, "pair_class": kind, "hops": hops, "v_true": v_true})
+    return np.where(reachable, -(1.0 - discount ** np.where(reachable, hops, 0.0)) / (1.0 - discount),
+                    -1.0 / (1.0 - discount))
+
+
+def classify_pairs(src, goal, traj_end, hops, discount: float) -> pd.DataFrame:
+    """One row per pair: its class, hop distance and true value."""
+    same_traj = (goal >= src) & (goal <= traj_end[src])
+    kind = np.where(same_traj, "in_trajectory", np.where(np.isfinite(hops), "connected", "unconnected"))
+    return pd.DataFrame({"source": src, "goal": goal, "pair_class": kind, "hops": hops,
+                         "v_true": true_value(hops, discount)})
+
+
+def choose_cell_size(sizes, hops_by_size) -> tuple[int, pd.DataFrame]:
+    """(index of the chosen size, the sweep as a table). Sizes in decreasing order; each size's mean hop
+    distance is taken over the pairs reachable at every size, and its change is the larger relative
+    difference to its neighbours; the interior size with the smallest change wins."""
+    common = np.all([np.isfinite(h) for h in hops_by_size], axis=0)
+    means = np.array([h[common].mean() for h in hops_by_size])
+    change = np.full(len(sizes), np.nan)
+    for i in range(1, len(sizes) - 1):
+        change[i] = max(abs(means[i] - means[i - 1]), abs(means[i + 1] - means[i])) / means[i]
+    sweep = pd.DataFrame({"cell_size": sizes, "mean_hops": means, "relative_change": change,
+                          "unreachable": [int((~np.isfinite(h)).sum()) for h in hops_by_size]})
+    return int(np.nanargmin(change)), sweep
+
+
+def ground_truth(dataset: dict, discount: float, cell_size: float | None = None, dims: int | None = None,
+                 num_sources: int = 200, goals_per_source: int = 32, seed: int = 0):
+    """(pairs frame, info) for an OGBench-format `dataset` dict (load_dataset(..., compact_dataset=False)).
+    Without `cell_size`, the size is chosen by `choose_cell_size` over CELL_FACTORS median step lengths and
+    info says the sweep and the truth's relative error."""
+    obs, next_obs = dataset["observations"], dataset["next_observations"]
+    dims = dims or min(obs.shape[1], 2)
+    traj_end = trajectory_ends(dataset["terminals"])
+    src, goal = sample_pairs(np.random.default_rng(seed), traj_end, num_sources, goals_per_source)
+    median_step = float(np.median(np.linalg.norm(next_obs[:, :dims] - obs[:, :dims], axis=1)))
+    if cell_size is not None:
+        hops, info = hop_distances(src, goal, obs, next_obs, cell_size, dims), {"truth_error": None, "sweep": None}
+    else:
+        sizes = [f * median_step for f in CELL_FACTORS]
+        all_hops = [hop_distances(src, goal, obs, next_obs, c, dims) for c in sizes]
+        best, sweep = choose_cell_size(sizes, all_hops)
+        cell_size, hops = sizes[best], all_hops[best]
+        info = {"truth_error": float(sweep.relative_change[best]), "sweep": sweep.to_dict("records")}
+    info.update(cell_size=float(cell_size), median_step=median_step, dims=dims, discount=discount,
+                num_sources=num_sources, goals_per_source=goals_per_source, seed=seed)
+    return classify_pairs(src, goal, traj_end, hops, discount), info
 
 
 def ranking(pairs: pd.DataFrame, value: str) -> dict:
@@ -84,79 +146,111 @@ def ranking(pairs: pd.DataFrame, value: str) -> dict:
             "pairwise_order_correct": ordered / max(total, 1)}
 
 
-def summarise(pairs: pd.DataFrame, value_names) -> pd.DataFrame:
+def summarise(pairs: pd.DataFrame, value_names, floor: float, floor_margin: float = 5.0) -> pd.DataFrame:
+    """Per value and pair class: mean value and truth, mean error and mean |error|, the share over-estimated,
+    and the share more than `floor_margin` below the discount floor; plus the ranking row."""
     rows = []
     for name in value_names:
         for kind in CLASSES:
             g = pairs[pairs.pair_class == kind]
             err = g[name] - g.v_true
             rows.append({"value": name, "pair_class": kind, "pairs": len(g), "v_mean": g[name].mean(),
-                         "v_true_mean": g.v_true.mean(), "error_mean": err.mean(),
-                         "overestimate_fraction": (err > 0).mean() if len(g) else np.nan})
+                         "v_true_mean": g.v_true.mean(), "error_mean": err.mean(), "abs_error_mean": err.abs().mean(),
+                         "overestimate_fraction": (err > 0).mean() if len(g) else np.nan,
+                         "below_floor_fraction": (g[name] < floor - floor_margin).mean() if len(g) else np.nan})
         rank = ranking(pairs, name)
         rows.append({"value": name, "pair_class": "ranking", **rank})
     return pd.DataFrame(rows)
 
 
-def analyse(agent, params, dataset: dict, discount: float, cell_size: float | None = None, dims: int | None = None,
-            num_sources: int = 200, goals_per_source: int = 32, seed: int = 0):
-    """(per-pair frame, summary frame) for `agent` with `params` on an OGBench-format `dataset` dict
-    (load_dataset(..., compact_dataset=False))."""
-    obs, next_obs = dataset["observations"], dataset["next_observations"]
-    dims = dims or min(obs.shape[1], 2)
-    if cell_size is None:
-        cell_size = float(np.median(np.linalg.norm(next_obs[:, :dims] - obs[:, :dims], axis=1)))
-    terminal_locs = np.flatnonzero(dataset["terminals"] > 0)
-    traj_end = terminal_locs[np.searchsorted(terminal_locs, np.arange(len(obs)))]
-    cell_of_row, _, adjacency = cell_graph(obs, next_obs, cell_size, dims)
-    rng = np.random.default_rng(seed)
-    src, goal = sample_pairs(rng, traj_end, num_sources, goals_per_source)
-    pairs = classify_pairs(src, goal, traj_end, cell_of_row, adjacency, discount)
-    values = agent.goal_values(params, jnp.asarray(obs[src]), jnp.asarray(obs[goal]))
+def analyse(agent, params, dataset: dict, discount: float, truth: pd.DataFrame | None = None, **truth_kw):
+    """(per-pair frame, summary frame) for `agent` with `params`: its values on the pairs of `truth` (from
+    `ground_truth`, computed here with `truth_kw` if not given)."""
+    if truth is None:
+        truth, info = ground_truth(dataset, discount, **truth_kw)
+    else:
+        info = {}
+    pairs = truth.copy()
+    pairs["v_true"] = true_value(pairs.hops.to_numpy(), discount)  # the run's discount
+    obs = dataset["observations"]
+    values = agent.goal_values(params, jnp.asarray(obs[pairs.source.to_numpy()]), jnp.asarray(obs[pairs.goal.to_numpy()]))
     for name, v in values.items():
         pairs[name] = np.asarray(v)
-    summary = summarise(pairs, list(values))
-    summary.attrs["cell_size"] = cell_size
+    summary = summarise(pairs, list(values), floor=-1.0 / (1.0 - discount))
+    summary.attrs.update(info)
     return pairs, summary
 
 
-def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
-    parser.add_argument("--run", required=True, help="a run directory (with run.json and params.msgpack)")
-    parser.add_argument("--cell-size", type=float, default=None, help="default: the median step length")
-    parser.add_argument("--sources", type=int, default=200)
-    parser.add_argument("--goals-per-source", type=int, default=32)
-    parser.add_argument("--out", help="write the summary here (.csv), the pairs beside it (.pairs.parquet)")
-    args = parser.parse_args(argv)
+def write_ground_truth(dataset_path, out, discount: float, **kw) -> dict:
+    """The pairs of one dataset with their truth, as Parquet (the info in its metadata); returns the info."""
     from ogbench.utils import load_dataset
 
-    from cgcivl import sampling
+    from cgcivl import io
+
+    pairs, info = ground_truth(load_dataset(str(dataset_path), compact_dataset=False), discount, **kw)
+    io.save_parquet(out, pairs, {"ground_truth": info, "dataset": str(Path(dataset_path).name)})
+    return info
+
+
+def read_ground_truth(path) -> tuple[pd.DataFrame, dict]:
+    from cgcivl import io
+
+    return pd.read_parquet(path), io.parquet_metadata(path).get("ground_truth", {})
+
+
+def analyse_run(run_dir, truth_path=None, out=None, **truth_kw) -> pd.DataFrame:
+    """The Section 3 summary of a finished run (run.json and params.msgpack in `run_dir`), on the pairs of
+    `truth_path` if given; written to `out` (.csv, pairs beside it as .pairs.parquet) if given."""
+    from ogbench.utils import load_dataset
+
+    from cgcivl import io, sampling
     from cgcivl.agents import make_agent
     from cgcivl.train import load_params
 
-    run_dir = Path(args.run)
-    if not (run_dir / "run.json").exists():
-        print(f"error: {run_dir} has no run.json (not a finished run)", file=sys.stderr)
-        return 2
+    run_dir = Path(run_dir)
     run = json.loads((run_dir / "run.json").read_text())
     hp, method = run["hyperparameters"], run["cell"]["method"]
     dataset = load_dataset(run["dataset_path"], compact_dataset=False)
     agent = make_agent(method, hp, dataset["actions"].shape[1])
     if not hasattr(agent, "goal_values"):
-        print(f"error: {method} has no goal-conditioned value to analyse", file=sys.stderr)
-        return 2
+        raise ValueError(f"{method} has no goal-conditioned value to analyse")
     params = load_params(agent, sampling.from_ogbench(dataset), run_dir)
-    pairs, summary = analyse(agent, params, dataset, hp["discount"], args.cell_size,
-                             num_sources=args.sources, goals_per_source=args.goals_per_source)
-    print(f"# {method} {run['cell']['dataset']} {run['cell']['variant']} seed {run['cell']['seed']}, "
-          f"cell size {summary.attrs['cell_size']:.3g}")
-    print(summary.to_string(index=False, float_format=lambda x: f"{x:.3f}"))
-    if args.out:
-        from cgcivl import io
-
-        with io.atomic_path(args.out) as tmp:
+    truth, info = read_ground_truth(truth_path) if truth_path else (None, {})
+    pairs, summary = analyse(agent, params, dataset, hp["discount"], truth, **truth_kw)
+    summary.attrs.update(info)
+    summary.insert(0, "run", "/".join(str(run["cell"][k]) for k in ("method", "dataset", "variant", "seed")))
+    for key in ("cell_size", "truth_error"):
+        summary[key] = summary.attrs.get(key)
+    if out:
+        with io.atomic_path(out) as tmp:
             summary.to_csv(tmp, index=False)
-        io.save_parquet(Path(args.out).with_suffix(".pairs.parquet"), pairs, {"run": run["cell"]})
+        io.save_parquet(Path(out).with_suffix(".pairs.parquet"), pairs, {"run": run["cell"]})
+    return summary
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
+    parser.add_argument("--run", required=True, help="a run directory (with run.json and params.msgpack)")
+    parser.add_argument("--truth", help="a ground-truth file of rule pair_truth (default: computed here)")
+    parser.add_argument("--cell-size", type=float, default=None,
+                        help="a fixed cell size (default: chosen by the sweep, see the module docstring)")
+    parser.add_argument("--sources", type=int, default=200)
+    parser.add_argument("--goals-per-source", type=int, default=32)
+    parser.add_argument("--out", help="write the summary here (.csv), the pairs beside it (.pairs.parquet)")
+    args = parser.parse_args(argv)
+    run_dir = Path(args.run)
+    if not (run_dir / "run.json").exists():
+        print(f"error: {run_dir} has no run.json (not a finished run)", file=sys.stderr)
+        return 2
+    try:
+        summary = analyse_run(run_dir, args.truth, args.out, cell_size=args.cell_size, num_sources=args.sources,
+                              goals_per_source=args.goals_per_source)
+    except ValueError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    print(f"# {summary.run.iloc[0]}, cell size {summary.attrs['cell_size']:.3g}"
+          + (f" (truth error {summary.attrs['truth_error']:.1%})" if summary.attrs.get("truth_error") else ""))
+    print(summary.drop(columns=["run"]).to_string(index=False, float_format=lambda x: f"{x:.3f}"))
     return 0
 
 

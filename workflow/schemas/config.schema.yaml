@@ -61,6 +61,21 @@ properties:
     # HIQL, CGCIVL), eta<x> (CGCIVL's penalty coefficient); checked by cgcivl.config.parse_variant
     items: {type: string, minLength: 1}
     default: [default]
+  named_variants:
+    description: >
+      variants this config defines by name: hyperparameter overrides for the methods listed (e.g. the
+      candidates of a selection grid); a name can be combined with the built-in parts by '_'
+    type: object
+    default: {}
+    propertyNames: {pattern: "^[a-z][a-z0-9-]*$"}
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [methods, overrides]
+      properties:
+        methods: {type: array, minItems: 1, uniqueItems: true, items: {enum: [gcbc, gcivl, gciql, qrl, crl, hiql, cgcivl]}}
+        overrides: {$ref: "#/$defs/hyperparameters"}
+        description: {type: string}
   seeds:
     description: training seeds; each is one cell per method x dataset x variant
     type: array
@@ -132,6 +147,12 @@ properties:
         type: integer
         minimum: 1
         default: 2
+      evaluate:
+        description: >
+          play the evaluation tasks at every eval_interval (false: train only, eval.parquet holds no rows
+          and no success is computed; for runs that choose open settings by value accuracy alone)
+        type: boolean
+        default: true
       progress:
         description: show a progress bar with steps/s on stderr
         type: boolean
@@ -336,9 +357,10 @@ $defs:
       penalty_phi: {enum: [softplus, linear]}
       penalty_phi_scale: {type: number, exclusiveMinimum: 0}
       penalty_phi_offset: {type: number}
-      distill_mask_low: {type: number}
-      distill_mask_high: {type: number}
+      distill_mask_low: {type: [number, "null"]}
+      distill_mask_high: {type: [number, "null"]}
       policy_value: {enum: [theta_v, theta_d]}
+      dist_value: {enum: [neg_distance, discounted]}
       flat_alpha: {type: number, minimum: 0}
       hierarchical: {type: boolean}
       quasimetric_distillation: {type: boolean}
