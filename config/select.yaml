@@ -13,7 +13,29 @@ named_variants:
            description: "no distillation mask (every pair distilled)"}
   bounded: {methods: [cgcivl], overrides: {dist_value: discounted},
             description: "V_d = -(1 - gamma^d) / (1 - gamma), bounded by the discount floor"}
-variants: [eta0, nomask_eta0, bounded_eta0, nomask_bounded_eta0]
+  # --- the grid (at the paper's eta = 0.01), declared in REPRODUCTION.md before it ran: mask band, V_d's
+  #     form, rho and phi, each candidate spelled out in full ---
+  cand-a: {methods: [cgcivl], description: "the first run's choices: one-sided mask [0, 1], V_d = -d, rho 1, phi softplus(100, 5)",
+           overrides: {eta: 0.01, distill_mask_low: 0.0, distill_mask_high: 1.0, dist_value: neg_distance, rho: 1.0,
+                       penalty_phi: softplus, penalty_phi_scale: 100.0, penalty_phi_offset: 5.0}}
+  cand-b: {methods: [cgcivl], description: "no mask, V_d = -d, rho 1, phi softplus(100, 5)",
+           overrides: {eta: 0.01, distill_mask_low: null, distill_mask_high: null, dist_value: neg_distance, rho: 1.0,
+                       penalty_phi: softplus, penalty_phi_scale: 100.0, penalty_phi_offset: 5.0}}
+  cand-c: {methods: [cgcivl], description: "no mask, bounded V_d, rho 1, phi linear (Eq. 12 literally)",
+           overrides: {eta: 0.01, distill_mask_low: null, distill_mask_high: null, dist_value: discounted, rho: 1.0,
+                       penalty_phi: linear}}
+  cand-d: {methods: [cgcivl], description: "symmetric mask [-0.5, 0.5], bounded V_d, rho 1, phi linear",
+           overrides: {eta: 0.01, distill_mask_low: -0.5, distill_mask_high: 0.5, dist_value: discounted, rho: 1.0,
+                       penalty_phi: linear}}
+  cand-e: {methods: [cgcivl], description: "no mask, bounded V_d, rho 0.1, phi linear",
+           overrides: {eta: 0.01, distill_mask_low: null, distill_mask_high: null, dist_value: discounted, rho: 0.1,
+                       penalty_phi: linear}}
+  cand-f: {methods: [cgcivl], description: "no mask, bounded V_d, rho 1, phi softplus(10, 5) (knee at V = -50)",
+           overrides: {eta: 0.01, distill_mask_low: null, distill_mask_high: null, dist_value: discounted, rho: 1.0,
+                       penalty_phi: softplus, penalty_phi_scale: 10.0, penalty_phi_offset: 5.0}}
+variants: [cand-a, cand-b, cand-c, cand-d, cand-e, cand-f]
+# The cause study ran first, on pointmaze-large-stitch-v0 only: variants eta0, nomask_eta0, bounded_eta0,
+# nomask_bounded_eta0 (`--config restrict=...` below; REPRODUCTION.md).
 data:
   episode_scale: 1.0
   seed: 0
@@ -34,3 +56,11 @@ overrides:
     actor_hidden_dims: [128, 128]
     latent_dim: 128
     eval_episodes: 10
+analysis:                   # Section 3 pairs: 200 sources x 32 goals per dataset, the same for every run
+  sources: 200
+  goals_per_source: 32
+  seed: 0
+  floor_margin: 5.0         # "below the floor" = more than 5 below -1 / (1 - gamma)
+selection:                  # the criterion declared in REPRODUCTION.md before the grid ran
+  max_below_floor: 0.01
+  min_unconnected: 10

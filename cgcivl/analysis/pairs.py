@@ -163,7 +163,8 @@ def summarise(pairs: pd.DataFrame, value_names, floor: float, floor_margin: floa
     return pd.DataFrame(rows)
 
 
-def analyse(agent, params, dataset: dict, discount: float, truth: pd.DataFrame | None = None, **truth_kw):
+def analyse(agent, params, dataset: dict, discount: float, truth: pd.DataFrame | None = None,
+            floor_margin: float = 5.0, **truth_kw):
     """(per-pair frame, summary frame) for `agent` with `params`: its values on the pairs of `truth` (from
     `ground_truth`, computed here with `truth_kw` if not given)."""
     if truth is None:
@@ -176,7 +177,7 @@ def analyse(agent, params, dataset: dict, discount: float, truth: pd.DataFrame |
     values = agent.goal_values(params, jnp.asarray(obs[pairs.source.to_numpy()]), jnp.asarray(obs[pairs.goal.to_numpy()]))
     for name, v in values.items():
         pairs[name] = np.asarray(v)
-    summary = summarise(pairs, list(values), floor=-1.0 / (1.0 - discount))
+    summary = summarise(pairs, list(values), -1.0 / (1.0 - discount), floor_margin)
     summary.attrs.update(info)
     return pairs, summary
 
@@ -198,7 +199,7 @@ def read_ground_truth(path) -> tuple[pd.DataFrame, dict]:
     return pd.read_parquet(path), io.parquet_metadata(path).get("ground_truth", {})
 
 
-def analyse_run(run_dir, truth_path=None, out=None, **truth_kw) -> pd.DataFrame:
+def analyse_run(run_dir, truth_path=None, out=None, floor_margin: float = 5.0, **truth_kw) -> pd.DataFrame:
     """The Section 3 summary of a finished run (run.json and params.msgpack in `run_dir`), on the pairs of
     `truth_path` if given; written to `out` (.csv, pairs beside it as .pairs.parquet) if given."""
     from ogbench.utils import load_dataset
@@ -216,7 +217,7 @@ def analyse_run(run_dir, truth_path=None, out=None, **truth_kw) -> pd.DataFrame:
         raise ValueError(f"{method} has no goal-conditioned value to analyse")
     params = load_params(agent, sampling.from_ogbench(dataset), run_dir)
     truth, info = read_ground_truth(truth_path) if truth_path else (None, {})
-    pairs, summary = analyse(agent, params, dataset, hp["discount"], truth, **truth_kw)
+    pairs, summary = analyse(agent, params, dataset, hp["discount"], truth, floor_margin, **truth_kw)
     summary.attrs.update(info)
     summary.insert(0, "run", "/".join(str(run["cell"][k]) for k in ("method", "dataset", "variant", "seed")))
     for key in ("cell_size", "truth_error"):

@@ -255,6 +255,32 @@ properties:
         required: [datasets]
         properties:
           datasets: {$ref: "#/$defs/datasets"}
+  analysis:
+    description: "Section 3 value analysis (rules pair_truth, value_analysis): how many pairs, drawn how"
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      sources: {type: integer, minimum: 1, default: 200}
+      goals_per_source: {type: integer, minimum: 2, default: 32}
+      seed: {type: integer, minimum: 0, default: 0}
+      floor_margin:
+        description: a value counts as below the discount floor when it is more than this below it
+        type: number
+        minimum: 0
+        default: 5.0
+  selection:
+    description: >
+      the criterion of rule selection (cgcivl.analysis.selection): candidates pass when at most
+      max_below_floor of all pairs lie more than analysis.floor_margin below the discount floor and, with at least
+      min_unconnected unconnected pairs, those are not over-estimated on average; the lowest mean |error|
+      on in-trajectory and connected pairs wins
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      max_below_floor: {type: number, minimum: 0, maximum: 1, default: 0.01}
+      min_unconnected: {type: integer, minimum: 1, default: 10}
   experts:
     description: >
       overrides of the low-level SAC experts' settings (config/experts.yaml) per kind, for the ant and

@@ -1,0 +1,92 @@
+"""Section 3's ground truth (the cell-size sweep) and the selection of open settings by value accuracy."""
+import numpy as np
+import pandas as pd
+import pytest
+
+from cgcivl.analysis.pairs import choose_cell_size, ground_truth, summarise
+from cgcivl.analysis.selection import run_scores, selection_table, variant_description
+from conftest import segments_dataset
+
+
+def test_cell_size_is_taken_where_the_distance_changes_least():
+    inf = np.inf
+    # sizes large -> small: free moves inside big cells shorten paths, tiny cells lose joins (detours, inf)
+    hops = [np.array([2.0, 4.0, 6.0]), np.array([9.0, 10.0, 11.0]), np.array([9.5, 10.0, 11.5]),
+            np.array([12.0, 14.0, inf]), np.array([20.0, inf, inf])]
+    best, sweep = choose_cell_size([0.4, 0.2, 0.1, 0.05, 0.025], hops)
+    # means over the pairs reachable at every size (the first one): 2, 9, 9.5, 12, 20
+    np.testing.assert_allclose(sweep.mean_hops, [2, 9, 9.5, 12, 20])
+    assert best == 2 and sweep.relative_change[2] == pytest.approx(2.5 / 9.5)
+    assert np.isnan(sweep.relative_change[0]) and np.isnan(sweep.relative_change[4])
+    assert sweep.unreachable.tolist() == [0, 0, 0, 1, 2]
+
+
+def test_ground_truth_on_a_handmade_dataset_is_exact():
+    """States i at (i + 0.5) / 30, one step = 1/30: a cell of two median steps merges neighbours (free
+    moves), a cell of half a step or less separates every state, so the sweep settles there and the hop
+    distance is exactly the number of steps."""
+    d = segments_dataset([(0, 6), (4, 10), (20, 30)], copies=3)
+    pairs, info = ground_truth(d, 0.9, num_sources=60, goals_per_source=16)
+    assert info["cell_size"] == pytest.approx(0.5 / 30) and info["truth_error"] == pytest.approx(0.0)
+    state = lambda rows: np.round(d["observations"][rows, 0] * 30 - 0.5).astype(int)  # noqa: E731
+    s, g = state(pairs.source.to_numpy()), state(pairs.goal.to_numpy())
+    region = lambda x: np.where(x < 20, 0, 1)  # noqa: E731
+    reachable = (g >= s) & (region(g) == region(s))  # 0..5 and 4..9 join at 4 and 5; 20..29 stands alone
+    expected = np.where(reachable, g - s, np.inf)
+    np.testing.assert_array_equal(pairs.hops.to_numpy(), expected)
+    unc = pairs.pair_class == "unconnected"
+    np.testing.assert_allclose(pairs.v_true[unc], -10.0)
+    np.testing.assert_allclose(pairs.v_true[~unc], -(1 - 0.9 ** expected[~unc]) / 0.1)
+
+
+def summary_of(errors: dict, pairs_per_class=100, unconnected=20, below=0.0) -> pd.DataFrame:
+    """A Section 3 summary with given mean errors per (value, class); every error the same sign."""
+    rows = []
+    for value, per_class in errors.items():
+        for kind, err in per_class.items():
+            n = unconnected if kind == "unconnected" else pairs_per_class
+            rows.append({"value": value, "pair_class": kind, "pairs": n, "error_mean": err, "abs_error_mean": abs(err),
+                         "below_floor_fraction": below})
+        rows.append({"value": value, "pair_class": "ranking"})
+    return pd.DataFrame(rows)
+
+
+def test_selection_takes_the_most_accurate_candidate_that_passes_the_gates():
+    criterion = {"max_below_floor": 0.01, "min_unconnected": 10}
+    errs = lambda i, c, u: {n: {"in_trajectory": i, "connected": c, "unconnected": u}  # noqa: E731
+                            for n in ("V_theta_v", "V_theta_d")}
+    cases = {  # variant: per dataset (summary kwargs)
+        "floor": [dict(errors=errs(-1, -2, -5), below=0.2)] * 2,                # most accurate, but below the floor
+        "optimist": [dict(errors=errs(1, 3, 30))] * 2,                            # over-estimates unconnected pairs
+        "fewunc": [dict(errors=errs(2, 4, 30), unconnected=3), dict(errors=errs(2, 6, -1))],  # 3 pairs: gate off
+        "plain": [dict(errors=errs(-3, -8, -10))] * 2,
+    }
+    rows = [{"variant": v, "dataset": ds, **run_scores(summary_of(**kw))}
+            for v, per_ds in cases.items() for ds, kw in zip(["a", "b"], per_ds)]
+    runs, verdict, chosen = selection_table(rows, criterion)
+    assert chosen == "fewunc"
+    by = verdict.set_index("variant")
+    assert by.score.to_dict() == pytest.approx({"floor": 1.5, "optimist": 2.0, "fewunc": 3.5, "plain": 5.5})
+    assert by.passes.to_dict() == {"floor": False, "optimist": False, "fewunc": True, "plain": True}
+    # a candidate run on only one dataset is not eligible
+    _, _, chosen = selection_table([r for r in rows if not (r["variant"] == "fewunc" and r["dataset"] == "b")],
+                                   criterion)
+    assert chosen == "plain"
+
+
+def test_below_floor_share_counts_values_beyond_the_margin():
+    pairs = pd.DataFrame({"pair_class": ["in_trajectory", "connected", "connected", "unconnected"],
+                          "v_true": [-5.0, -50.0, -60.0, -100.0], "V": [-4.0, -104.0, -106.0, -120.0],
+                          "source": [0, 0, 1, 1]})
+    s = summarise(pairs, ["V"], floor=-100.0, floor_margin=5.0).set_index("pair_class")
+    assert s.loc["connected", "below_floor_fraction"] == 0.5 and s.loc["unconnected", "below_floor_fraction"] == 1.0
+    assert s.loc["connected", "abs_error_mean"] == pytest.approx(50.0)
+    scores = run_scores(s.reset_index())  # a value not named V_theta_v is scored as V_d
+    assert scores["below_floor_d"] == pytest.approx(0.5) and scores["abs_err_con_d"] == pytest.approx(50.0)
+
+
+def test_variant_descriptions():
+    named = {"nomask": {"methods": ["cgcivl"], "overrides": {"distill_mask_low": None}, "description": "no mask"},
+             "rho01": {"methods": ["cgcivl"], "overrides": {"rho": 0.1}}}
+    assert variant_description("nomask_eta0", named) == "no mask; eta0"
+    assert variant_description("rho01", named) == "rho=0.1"

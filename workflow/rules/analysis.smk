@@ -1,0 +1,66 @@
+# Section 3's value analysis: the pairs of a dataset with their ground truth (once per dataset), a run's
+# values on those pairs, and (rule selection) the table that chooses open settings by value accuracy.
+ANALYSIS = config.get("analysis", {})
+
+
+rule pair_truth:
+    input:
+        dataset=f"{RESULTS}/datasets/{{dataset}}.npz",
+    output:
+        f"{RESULTS}/analysis/truth/{{dataset}}.parquet",
+    params:
+        sources=ANALYSIS.get("sources", 200),
+        goals_per_source=ANALYSIS.get("goals_per_source", 32),
+        seed=ANALYSIS.get("seed", 0),
+    threads: 1
+    resources:
+        mem_mb=6000,
+        runtime=30,
+        gpu=0,
+    script:
+        "../scripts/pair_truth.py"
+
+
+rule value_analysis:
+    input:
+        run=f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/run.json",
+        params=f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/params.msgpack",
+        truth=f"{RESULTS}/analysis/truth/{{dataset}}.parquet",
+    output:
+        f"{RESULTS}/analysis/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/section3.csv",
+    params:
+        floor_margin=ANALYSIS.get("floor_margin", 5.0),
+    threads: 1
+    resources:
+        mem_mb=4000,
+        runtime=10,
+        gpu=0,
+    script:
+        "../scripts/value_analysis.py"
+
+
+def analysis_path(cell):
+    return f"{RESULTS}/analysis/{cell.method}/{cell.dataset}/{cell.variant}/seed{cell.seed}/section3.csv"
+
+
+rule selection:
+    # Every cell of the config, scored by value accuracy (cgcivl.analysis.selection; criterion in the
+    # config's `selection` block, declared in REPRODUCTION.md before the grid ran).
+    input:
+        analyses=[analysis_path(cell) for cell in CELLS],
+        trains=[f"{RESULTS}/{cell.run_dir}/train.parquet" for cell in CELLS],
+    output:
+        md=f"{FIGS}/selection.md",
+        csv=f"{FIGS}/selection.csv",
+    params:
+        criterion=config.get("selection", {}),
+        floor_margin=ANALYSIS.get("floor_margin", 5.0),
+        named_variants=config.get("named_variants", {}),
+        title=f"Selection of CGCIVL's open choices ({NAME})",
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
+        gpu=0,
+    script:
+        "../scripts/selection.py"
