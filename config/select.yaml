@@ -34,8 +34,8 @@ named_variants:
            overrides: {eta: 0.01, distill_mask_low: null, distill_mask_high: null, dist_value: discounted, rho: 1.0,
                        penalty_phi: softplus, penalty_phi_scale: 10.0, penalty_phi_offset: 5.0}}
 variants: [cand-a, cand-b, cand-c, cand-d, cand-e, cand-f]
-# The cause study ran first, on pointmaze-large-stitch-v0 only: variants eta0, nomask_eta0, bounded_eta0,
-# nomask_bounded_eta0 (`--config restrict=...` below; REPRODUCTION.md).
+# The cause study ran first, on pointmaze-large-stitch-v0 only, by its output paths: variants eta0,
+# nomask_eta0, bounded_eta0 and nomask_bounded_eta0 (REPRODUCTION.md, "What was wrong").
 data:
   episode_scale: 1.0
   seed: 0
