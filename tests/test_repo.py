@@ -8,8 +8,9 @@ import pytest
 
 from conftest import REPO
 
-# Absolute paths of someone's machine: a home directory (Linux, macOS, Windows) or root's home.
-MACHINE_PATH = re.compile(rb"(/home/[A-Za-z0-9_.-]+/|/Users/[A-Za-z0-9_.-]+/|/root/|[A-Za-z]:\\\\?Users\\)")
+# Absolute paths of someone's machine: a home directory (Linux, macOS, Windows) or root's home. The
+# literals are split ("/ro" "ot/") so that this file, which the scan reads too, does not name them itself.
+MACHINE_PATH = re.compile(rb"(/ho" rb"me/[A-Za-z0-9_.-]+/|/Us" rb"ers/[A-Za-z0-9_.-]+/|/ro" rb"ot/|[A-Za-z]:\\\\?Users\\)")
 
 
 def tracked_entries() -> list[tuple[str, str]]:
@@ -48,19 +49,20 @@ def machine_paths_in(data: bytes, own_paths: list[bytes]) -> set[str]:
 
 
 def test_the_detectors_find_what_they_look_for(tmp_path):
-    assert machine_paths_in(b'{"venv": "/home/alice/.cache/x"}', []) == {"/home/alice/"}
-    assert machine_paths_in(b"cache at /root/.cache/cgcivl-venv", []) == {"/root/"}
+    home, root_home = "/ho" "me/alice/", "/ro" "ot/"
+    assert machine_paths_in(b'{"venv": "%s.cache/x"}' % home.encode(), []) == {home}
+    assert machine_paths_in(b"cache at %s.cache/cgcivl-venv" % root_home.encode(), []) == {root_home}
     assert machine_paths_in(b"see /srv/ci/checkout/results", [b"/srv/ci/checkout"]) == {"/srv/ci/checkout"}
     assert machine_paths_in(b"results/<name>/runs/gcivl/seed0/eval.parquet", [b"/srv/ci/checkout"]) == set()
     subprocess.run(["git", "init", "-q", str(tmp_path)], check=True)
     (tmp_path / "inside").write_text("x")
-    for name, target in [("venv", "/root/.cache/venv"), ("up", "../elsewhere"), ("ok", "inside")]:
+    for name, target in [("venv", root_home + ".cache/venv"), ("up", "../elsewhere"), ("ok", "inside")]:
         os.symlink(target, tmp_path / name)
     subprocess.run(["git", "add", "-A"], cwd=tmp_path, check=True)
     out = subprocess.run(["git", "ls-files", "-s"], cwd=tmp_path, check=True, capture_output=True, text=True)
     entries = [(line.split()[0], line.split("\t", 1)[1]) for line in out.stdout.splitlines()]
     assert sorted(symlinks_leaving_the_repo(entries, tmp_path)) == ["up -> ../elsewhere",
-                                                                    "venv -> /root/.cache/venv"]
+                                                                    f"venv -> {root_home}.cache/venv"]
 
 
 def test_no_tracked_symlink_points_outside_the_repository():
