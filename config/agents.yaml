@@ -174,13 +174,17 @@ cgcivl:
   # --- open in the paper: chosen once, here, with the reason ---
   expectile: 0.7            # HIQL's expectile (the implementation CGCIVL extends), not GCIVL's 0.9
   subgoal_steps: 25         # HIQL's per-dataset subgoal steps (per_dataset.yaml copies HIQL's overrides)
-  rho: 1.0                  # Eq. 13's alignment weight: as heavy as the TD term, so V_v takes V_d's conservatism
-  penalty_phi: softplus     # phi(V) = s * softplus(o + V / s): increasing, convex, flat as V -> -inf (QRL's shaping)
-  penalty_phi_scale: 100.0  # s: distances up to a few hundred steps keep a useful gradient
-  penalty_phi_offset: 5.0   # o: slope sigmoid(5) ~ 0.99 near V = 0, i.e. eta per pair, as in Eq. 12
-  distill_mask_low: 0.0     # mask band on V_v - V_d: V_d may sit up to one step (reward 1) below V_v
-  distill_mask_high: 1.0    #   without being pulled back, so distillation does not undo the penalty
-  dist_value: neg_distance  # V_d = f(d): neg_distance -d (Eq. 7's V = -d), or discounted -(1 - gamma^d) / (1 - gamma)
+  # The next five were chosen together, once, by value accuracy alone (issue 18; REPRODUCTION.md, "CGCIVL's
+  # open choices"): grid candidate cand-d, the lowest Section 3 error of the six that keep every value
+  # within the discount floor (config/select.yaml, paper_figs/select/selection.md). No task was evaluated.
+  rho: 1.0                  # Eq. 13's alignment weight: as heavy as the TD term (rho 0.1 was less accurate)
+  penalty_phi: linear       # phi(V) = V, Eq. 12 literally; with the bounded V_d its gradient on d, eta gamma^d
+                            #   ln(1/gamma), already fades for far pairs (softplus: s softplus(o + V / s))
+  penalty_phi_scale: 100.0  # s, o: read only when penalty_phi is softplus
+  penalty_phi_offset: 5.0
+  distill_mask_low: -0.5    # a symmetric dead zone on V_v - V_d (Appendix C.2's range): pairs within half a
+  distill_mask_high: 0.5    #   step are not distilled; one-sided [0, 1] biased V_d low and ratcheted V_v down
+  dist_value: discounted    # V_d = -(1 - gamma^d) / (1 - gamma): bounded by the floor like V_v (neg_distance: -d)
   policy_value: theta_v     # advantages for Eq. 14/15 from V_theta_v (Section 4.3.2), or theta_d
   flat_alpha: 10.0          # `nohf`'s flat AWR temperature: GCIVL's (OGBench's tuned value for the same advantage)
   hierarchical: true        # false = the `nohf` ablation

@@ -4,6 +4,7 @@ import os
 os.environ.setdefault("XLA_FLAGS", "--xla_cpu_multi_thread_eigen=false intra_op_parallelism_threads=1")
 os.environ.setdefault("JAX_PLATFORMS", "cpu")
 
+import functools  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
@@ -52,3 +53,34 @@ def segments_dataset(segments, copies: int, scale: float = 30.0) -> dict:
     n = sum(len(o) for o in obs)
     return {"observations": enc(obs), "next_observations": enc(nxt), "actions": np.ones((n, 1), np.float32),
             "terminals": np.concatenate(terminals).astype(np.float32)}
+
+
+def small_hp(method: str, **kw) -> dict:
+    """`method`'s defaults at a test's size (64-wide, batch 256, lr 1e-3, latent 32; HIQL's subgoals 3 steps
+    ahead, for chains of 10-30 states), with `kw` on top and the goal mixtures re-derived."""
+    from cgcivl import config as C
+
+    hp = dict(C.agent_defaults()[method])
+    hp.update(value_hidden_dims=[64, 64], actor_hidden_dims=[64, 64], batch_size=256, lr=1e-3)
+    if "latent_dim" in hp:
+        hp["latent_dim"] = 32
+    if method == "hiql":
+        hp["subgoal_steps"] = 3
+    hp.update(kw)
+    C.apply_goal_alphas(hp)
+    return hp
+
+
+def train(method: str, steps: int, data, **kw):
+    """(agent, state, metrics) after `steps` jitted updates of `method` (small_hp with `kw`) on `data`."""
+    import jax
+
+    from cgcivl.agents import batch_spec, make_agent
+    from cgcivl.train import train_chunk
+
+    agent = make_agent(method, small_hp(method, **kw), action_dim=data.actions.shape[1])
+    state = agent.init(jax.random.PRNGKey(0), data.observations[:1], data.observations[:1])
+    chunk = jax.jit(functools.partial(train_chunk, agent, batch_spec(agent), steps))
+    state, _, metrics = chunk(state, jax.random.PRNGKey(1), data)
+    assert float(metrics["params_finite"]) == 1.0
+    return agent, state, metrics

@@ -6,38 +6,15 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from cgcivl import config as C
 from cgcivl import nets, sampling
 from cgcivl.agents import AGENTS, batch_spec, make_agent
 from cgcivl.agents.crl import binary_nce_loss
 from cgcivl.agents.gciql import iql_critic_loss
 from cgcivl.agents.qrl import qrl_value_losses
 from cgcivl.train import train_chunk
-from conftest import chain_dataset
+from conftest import chain_dataset, small_hp, train
 
 LENGTH = 11
-
-
-def small_hp(method, **kw):
-    hp = dict(C.agent_defaults()[method])
-    hp.update(value_hidden_dims=[64, 64], actor_hidden_dims=[64, 64], batch_size=256, lr=1e-3)
-    if "latent_dim" in hp:
-        hp["latent_dim"] = 32
-    if method == "hiql":
-        hp["subgoal_steps"] = 3
-    hp.update(kw)
-    C.apply_goal_alphas(hp)
-    return hp
-
-
-def train(method, steps, data, **kw):
-    hp = small_hp(method, **kw)
-    agent = make_agent(method, hp, action_dim=1)
-    state = agent.init(jax.random.PRNGKey(0), data.observations[:1], data.observations[:1])
-    chunk = jax.jit(functools.partial(train_chunk, agent, batch_spec(agent), steps))
-    state, _, metrics = chunk(state, jax.random.PRNGKey(1), data)
-    assert float(metrics["params_finite"]) == 1.0
-    return agent, state, metrics
 
 
 @pytest.fixture(scope="module")

@@ -1,6 +1,5 @@
 """CGCIVL: Eq. 11-15 on hand-computed batches, the quasimetric after training, the ablation variants and
 the Section 3 value analysis on a handmade dataset with known answers."""
-import functools
 
 import jax
 import jax.numpy as jnp
@@ -13,26 +12,7 @@ from cgcivl.agents import batch_spec, make_agent
 from cgcivl.agents.cgcivl import distance_to_value, distillation_loss, penalty_phi, value_diagnostics
 from cgcivl.agents.policies import awr_regression
 from cgcivl.analysis.pairs import analyse
-from cgcivl.train import train_chunk
-from conftest import REPO, chain_dataset, segments_dataset
-
-
-def hp_for(**kw):
-    hp = dict(C.agent_defaults()["cgcivl"])
-    hp.update(value_hidden_dims=[64, 64], actor_hidden_dims=[64, 64], batch_size=256, lr=1e-3, latent_dim=64)
-    hp.update(kw)
-    C.apply_goal_alphas(hp)
-    return hp
-
-
-def train(data, steps, **kw):
-    hp = hp_for(**kw)
-    agent = make_agent("cgcivl", hp, action_dim=1)
-    state = agent.init(jax.random.PRNGKey(0), data.observations[:1], data.observations[:1])
-    chunk = jax.jit(functools.partial(train_chunk, agent, batch_spec(agent), steps))
-    state, _, metrics = chunk(state, jax.random.PRNGKey(1), data)
-    assert float(metrics["params_finite"]) == 1.0
-    return agent, state, metrics
+from conftest import REPO, chain_dataset, segments_dataset, small_hp, train
 
 
 # --- Eq. 12, 13 and the open choices, hand-computed ------------------------------------------------------
@@ -75,7 +55,7 @@ ZERO = {"goal_rep": 0.0, "value": 0.0, "dist": 0.0}
 
 
 def test_eq12_and_eq13_on_a_hand_computed_batch():
-    hp = hp_for(rho=0.5, eta=0.1, penalty_phi="linear", distill_mask_low=0.0, distill_mask_high=0.0,
+    hp = small_hp("cgcivl", rho=0.5, eta=0.1, penalty_phi="linear", distill_mask_low=0.0, distill_mask_high=0.0,
                 discount=0.5, expectile=0.5)
     agent = make_agent("cgcivl", hp, action_dim=1)
     stub_values(agent)
@@ -107,7 +87,7 @@ def test_td_targets_read_the_online_phi():
     every value: shifting it by 1 moves V(s', g) and V(s, g) of the target by 1 too, so the TD loss of an
     offset online network equals that of a zero one shifted the same way (here: unchanged targets would
     leave the online values 1 below them)."""
-    hp = hp_for(discount=0.5, expectile=0.5, rho=0.0)
+    hp = small_hp("cgcivl", discount=0.5, expectile=0.5, rho=0.0)
     agent = make_agent("cgcivl", hp, action_dim=1)
     stub_values(agent)
     batch = {k: jnp.array(v)[:, None] for k, v in dict(observations=[0.0], next_observations=[1.0],
@@ -145,7 +125,7 @@ def test_discounted_dist_value_is_bounded_and_a_quasimetric_value():
 
 
 def test_noqd_penalises_v_theta_v_directly():
-    hp = hp_for(eta=0.1, penalty_phi="linear", quasimetric_distillation=False, discount=0.5, expectile=0.5)
+    hp = small_hp("cgcivl", eta=0.1, penalty_phi="linear", quasimetric_distillation=False, discount=0.5, expectile=0.5)
     agent = make_agent("cgcivl", hp, action_dim=1)
     stub_values(agent)
     batch = {k: jnp.array(v)[:, None] for k, v in dict(observations=[0.0, 1.0], next_observations=[1.0, 2.0],
@@ -184,7 +164,7 @@ def chain():
 
 
 def test_quasimetric_head_satisfies_triangle_inequality_after_training(chain):
-    agent, state, metrics = train(chain, 1500, goal_alpha=0.5, subgoal_steps=2)
+    agent, state, metrics = train("cgcivl", 1500, chain, goal_alpha=0.5, subgoal_steps=2)
     assert float(metrics["distill_loss"]) < 5.0
     x = jax.random.uniform(jax.random.PRNGKey(0), (2000, 1))
     y = jax.random.uniform(jax.random.PRNGKey(1), (2000, 1))
@@ -242,30 +222,87 @@ def test_paper_step_counts():
     assert hp["eta"] == 0.01 and hp["distill_alpha"] == 0.8 and hp["discount"] == 0.995
 
 
-# --- Section 3 ------------------------------------------------------------------------------------------------
+# --- Section 3 on a tabular problem with a known answer --------------------------------------------------------
 
-def test_section3_value_analysis_on_a_handmade_dataset():
-    """Two overlapping trajectories 0..5 and 4..9 (so 1 -> 8 is connected only across trajectories) and a
-    separate corridor 20..29: pairs from one region to the other, or backwards, are unconnected."""
-    d = segments_dataset([(0, 6), (4, 10), (20, 30)], copies=10)
+GAMMA = 0.9               # floor -1 / (1 - gamma) = -10: the value of a goal never reached
+FLOOR = -1.0 / (1.0 - GAMMA)
+# Chain A walks 0 -> 7, chain B 7 -> 14 (joined at state 7, so 0 -> 13 is connected only by stitching) and
+# chain C walks 20 -> 27, which nothing on A or B reaches (and which reaches nothing on them).
+CHAINS = [(0, 7), (7, 14), (20, 27)]
+# Tolerances, in value units (the floor is -10; one step costs 1): mean |error| over connected pairs and over
+# the stitched ones among them, the worst connected pair, how far below the floor a value may go, and the
+# most that unconnected pairs may be over-estimated on average.
+TOLERANCE = {"connected_mean": 1.0, "stitched_mean": 2.0, "connected_max": 3.0, "below_floor": 0.5,
+             "unconnected_mean": 0.5}
+
+
+def tabular_truth():
+    """Every (s, g) over the observed states with its true optimal value: -(1 - gamma^k) / (1 - gamma) for a
+    goal k >= 0 steps ahead on the joined chains or on C, the floor for a goal nothing leads to."""
+    states = np.r_[np.arange(0, 14), np.arange(20, 27)]
+    s, g = (a.ravel() for a in np.meshgrid(states, states, indexing="ij"))
+    region = lambda x: x >= 20  # noqa: E731
+    connected = (g >= s) & (region(g) == region(s))
+    truth = np.where(connected, -(1 - GAMMA ** (g - s)) / (1 - GAMMA), FLOOR)
+    encode = lambda x: jnp.asarray(((x + 0.5) / 30.0)[:, None], jnp.float32)  # noqa: E731  (segments_dataset's)
+    return encode(s), encode(g), truth, connected, (s < 7) & (g > 7) & connected
+
+
+@pytest.fixture(scope="module")
+def two_chains_and_an_island():
+    """GCIVL (4000 steps) and CGCIVL at its configured open choices with eta = 0.1 (8000 steps), trained on
+    the three chains, 10 copies each."""
+    d = segments_dataset(CHAINS, copies=10)
     data = sampling.from_ogbench(d)
-    pairs_kw = dict(num_sources=100, goals_per_source=32)
+    gcivl = train("gcivl", 4000, data, discount=GAMMA)[:2]
+    cgcivl = train("cgcivl", 8000, data, discount=GAMMA, eta=0.1, goal_alpha=0.5, subgoal_steps=2)[:2]
+    return d, gcivl, cgcivl
 
-    hp = dict(C.agent_defaults()["gcivl"])
-    hp.update(value_hidden_dims=[64, 64], actor_hidden_dims=[64, 64], batch_size=256, lr=1e-3)
-    gcivl = make_agent("gcivl", hp, action_dim=1)
-    state = gcivl.init(jax.random.PRNGKey(0), data.observations[:1], data.observations[:1])
-    state, _, _ = jax.jit(functools.partial(train_chunk, gcivl, batch_spec(gcivl), 4000))(state, jax.random.PRNGKey(1), data)
-    pairs, summary = analyse(gcivl, state.params, d, hp["discount"], **pairs_kw)
+
+def value_errors(agent, state):
+    s, g, truth, connected, stitched = tabular_truth()
+    return {name: (np.asarray(v), np.asarray(v) - truth)
+            for name, v in agent.goal_values(state.params, s, g).items()}, connected, stitched
+
+
+def test_cgcivl_values_match_the_true_discounted_values(two_chains_and_an_island):
+    """Both of CGCIVL's values: connected pairs (stitched ones included) within the tolerance of their true
+    values, nothing below the floor by more than the tolerance, unconnected pairs at or below the floor."""
+    _, _, (agent, state) = two_chains_and_an_island
+    values, connected, stitched = value_errors(agent, state)
+    assert set(values) == {"V_theta_v", "V_theta_d"}
+    for name, (v, err) in values.items():
+        assert np.abs(err[connected]).mean() <= TOLERANCE["connected_mean"], name
+        assert np.abs(err[connected]).max() <= TOLERANCE["connected_max"], name
+        assert np.abs(err[stitched]).mean() <= TOLERANCE["stitched_mean"], name
+        assert v.min() >= FLOOR - TOLERANCE["below_floor"], name
+        assert err[~connected].mean() <= TOLERANCE["unconnected_mean"], name
+
+
+def test_gcivl_overestimates_unconnected_pairs_and_cgcivl_does_not(two_chains_and_an_island):
+    """The paper's Section 3: without the penalty, the values of goals nothing leads to sit above the floor."""
+    _, (gcivl, g_state), (agent, state) = two_chains_and_an_island
+    g_values, connected, _ = value_errors(gcivl, g_state)
+    g_err = g_values["V"][1]
+    c_err = value_errors(agent, state)[0]["V_theta_v"][1]
+    assert g_err[~connected].mean() > 1.0
+    assert (g_err[~connected] > 0).mean() > 0.5
+    assert c_err[~connected].mean() < g_err[~connected].mean() - 0.5
+
+
+def test_section3_value_analysis_classifies_and_ranks_pairs(two_chains_and_an_island):
+    """cgcivl.analysis.pairs on the same agents: its ground truth finds the three kinds of pair (stitched
+    ones among the connected), GCIVL over-estimates the unconnected ones and CGCIVL ranks them below."""
+    d, (gcivl, g_state), (agent, state) = two_chains_and_an_island
+    kw = dict(num_sources=100, goals_per_source=32)
+    pairs, summary = analyse(gcivl, g_state.params, d, GAMMA, **kw)
     assert set(pairs.pair_class) == {"in_trajectory", "connected", "unconnected"}
-    cross = pairs[(pairs.pair_class == "connected")]
-    assert ((d["observations"][cross.goal, 0] * 30 - 0.5).round() > 5).any()  # stitched pairs exist
+    cross = pairs[pairs.pair_class == "connected"]
+    assert ((d["observations"][cross.goal, 0] * 30 - 0.5).round() > 7).any()  # stitched pairs exist
     g_unc = summary[(summary.value == "V") & (summary.pair_class == "unconnected")].iloc[0]
-    assert g_unc.overestimate_fraction == 1.0 and g_unc.error_mean > 50  # GCIVL: far above -1 / (1 - gamma)
-
-    agent, state, _ = train(data, 4000, goal_alpha=0.5, subgoal_steps=2)
-    pairs, summary = analyse(agent, state.params, d, agent.hp["discount"], **pairs_kw)
+    assert g_unc.overestimate_fraction > 0.5
+    _, summary = analyse(agent, state.params, d, GAMMA, **kw)
     c_unc = summary[(summary.value == "V_theta_v") & (summary.pair_class == "unconnected")].iloc[0]
     c_rank = summary[(summary.value == "V_theta_v") & (summary.pair_class == "ranking")].iloc[0]
     assert c_rank.all_unconnected_below_connected == 1.0  # every unconnected goal below every connected one
-    assert c_unc.error_mean < g_unc.error_mean - 20       # the penalty pulls unconnected values down
+    assert c_unc.error_mean < g_unc.error_mean
