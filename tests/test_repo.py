@@ -1,6 +1,7 @@
 """The repository as a fresh clone sees it: no tracked file may depend on the machine that committed it."""
 import os
 import re
+import shutil
 import subprocess
 from pathlib import Path
 
@@ -81,6 +82,15 @@ def test_no_tracked_file_names_a_path_of_the_machine_it_was_made_on():
     assert offenders == {}
 
 
-def test_venv_is_ignored_as_a_directory_and_as_a_link():
-    for name in [".venv", ".venv/"]:
-        assert subprocess.run(["git", "check-ignore", "-q", "--no-index", name], cwd=REPO).returncode == 0, name
+def test_venv_is_ignored_as_a_directory_and_as_a_link(tmp_path):
+    """This .gitignore, in a scratch repository (whatever this checkout's own .venv is): a .venv link and a
+    .venv directory are both ignored."""
+    subprocess.run(["git", "init", "-q", str(tmp_path)], check=True)
+    shutil.copy(REPO / ".gitignore", tmp_path / ".gitignore")
+    ignored = lambda path: subprocess.run(["git", "check-ignore", "-q", path], cwd=tmp_path).returncode == 0  # noqa: E731
+    os.symlink(tmp_path.parent, tmp_path / ".venv")
+    assert ignored(".venv"), "a .venv link"
+    os.remove(tmp_path / ".venv")
+    (tmp_path / ".venv" / "bin").mkdir(parents=True)
+    (tmp_path / ".venv" / "bin" / "python").write_text("")
+    assert ignored(".venv/bin/python") and ignored(".venv/"), "a .venv directory"
