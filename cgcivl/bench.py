@@ -6,6 +6,8 @@
                                             # the matmul peak), host (host fraction, NumPy-loop baseline,
                                             # vmapped seeds), cgcivl (where its step goes), eval, generation
     python -m cgcivl.bench --sizes paper    # sizes: smoke, default (config.yaml's), paper
+    python -m cgcivl.bench --only compare --sizes default   # every agent's steps/s and op count, this
+                                            # tree against --baseline (a commit; default BASELINE), side by side
 
 Every number is measured in this run on this machine. Agent throughput is gradient steps per second of
 the compiled training chunk (sampling on device included), after compilation, on a synthetic dataset with
@@ -15,10 +17,15 @@ analysis of one update.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import functools
 import json
+import os
+import subprocess
 import sys
+import tempfile
 import time
+from pathlib import Path
 
 import jax
 import jax.numpy as jnp
@@ -26,6 +33,7 @@ import numpy as np
 
 from cgcivl import config as C
 from cgcivl import io, nets, sampling
+from cgcivl.bench_probe import synthetic_data
 
 SIZE_KEYS = ("batch_size", "value_hidden_dims", "actor_hidden_dims", "latent_dim")
 
@@ -73,16 +81,6 @@ def bench_iqe(batch: int = 1024, latent: int = 512, per_component: int = 8) -> l
     records.append({"name": "iqe_speedup", "method": "-", "size": size,
                     "value": times["sorted"] / times["sort_free"], "unit": "x"})
     return records
-
-
-def synthetic_data(num_traj: int = 1000, length: int = 1000, ob_dim: int = 2, act_dim: int = 2):
-    rng = np.random.default_rng(0)
-    obs = rng.normal(size=(num_traj * length, ob_dim)).astype(np.float32)
-    terminals = np.zeros(num_traj * length, np.float32)
-    terminals[length - 1::length] = 1.0
-    return sampling.from_ogbench({"observations": obs, "next_observations": obs,
-                                  "actions": rng.uniform(-1, 1, (len(obs), act_dim)).astype(np.float32),
-                                  "terminals": terminals})
 
 
 def agent_hp(method: str, size: str) -> dict:
@@ -307,6 +305,65 @@ def bench_host(sizes) -> list[dict]:
     return out
 
 
+# The last commit before one forward per network and parameter set (issue 19): `compare`'s baseline.
+BASELINE = "18e71e5"
+REPO_ROOT = Path(__file__).resolve().parent.parent
+
+
+@contextlib.contextmanager
+def checkout_of(commit: str):
+    """A temporary copy of `commit`'s cgcivl/ and config/ (git archive), removed afterwards."""
+    with tempfile.TemporaryDirectory(prefix=f"cgcivl-{commit}-") as tree:
+        archive = subprocess.run(["git", "-C", str(REPO_ROOT), "archive", commit, "cgcivl", "config"],
+                                 capture_output=True)
+        if archive.returncode != 0:
+            raise SystemExit(f"bench compare: cannot read commit {commit!r} of {REPO_ROOT}: "
+                             f"{archive.stderr.decode().strip()}")
+        subprocess.run(["tar", "-x", "-C", tree], input=archive.stdout, check=True)
+        yield tree
+
+
+def probe(tree, method: str, hp: dict, steps: int) -> dict:
+    """bench_probe.py in a fresh process on `tree`'s cgcivl, one XLA thread (a 2-core profile's job)."""
+    env = {**os.environ, "XLA_FLAGS": "--xla_cpu_multi_thread_eigen=false intra_op_parallelism_threads=1",
+           "JAX_PLATFORMS": os.environ.get("JAX_PLATFORMS", "cpu")}
+    cmd = [sys.executable, str(REPO_ROOT / "cgcivl" / "bench_probe.py"), "--tree", str(tree), "--method", method,
+           "--hp", json.dumps(hp), "--steps", str(steps)]
+    proc = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=tree)
+    if proc.returncode != 0:
+        raise RuntimeError(f"bench_probe {method} on {tree} failed:\n{proc.stderr[-3000:]}")
+    return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
+def bench_compare(sizes, baseline: str = BASELINE, rounds: int = 2) -> list[dict]:
+    """Steps/s and op count of every agent, this tree against `baseline`, one thread each, measured
+    alternately (baseline, this, baseline, this: drifts of a shared machine hit both) and the best kept."""
+    from cgcivl.agents import AGENTS
+
+    out = []
+    with checkout_of(baseline) as old:
+        for size in sizes:
+            for method in AGENTS:
+                hp = agent_hp(method, size)
+                runs = {"baseline": [], "this": []}
+                for _ in range(rounds):
+                    for version, tree in (("baseline", old), ("this", REPO_ROOT)):
+                        runs[version].append(probe(tree, method, hp, CHUNK_STEPS[size]))
+                best = {v: max(r["steps_per_s"] for r in rs) for v, rs in runs.items()}
+                label = f"{size_label(size, hp)}, vs {baseline}"
+                out += [{"name": "compare_steps_per_s_baseline", "method": method, "size": label,
+                         "value": best["baseline"], "unit": "steps/s"},
+                        {"name": "compare_steps_per_s_this", "method": method, "size": label,
+                         "value": best["this"], "unit": "steps/s"},
+                        {"name": "compare_speedup", "method": method, "size": label,
+                         "value": best["this"] / best["baseline"], "unit": "x"},
+                        {"name": "compare_ops_baseline", "method": method, "size": label,
+                         "value": runs["baseline"][0]["entry_ops"], "unit": "instructions"},
+                        {"name": "compare_ops_this", "method": method, "size": label,
+                         "value": runs["this"][0]["entry_ops"], "unit": "instructions"}]
+    return out
+
+
 def bench_eval(episodes: int = 50, size: str = "paper") -> list[dict]:
     """Evaluation episodes/s on pointmaze-medium-navigate task 1 with GCIVL's actor (untrained weights, the
     given size): all episodes side by side vs one at a time, and whether both give the same outcomes."""
@@ -375,7 +432,7 @@ def bench_memory() -> list[dict]:
     return out
 
 
-GROUPS = ("matmul", "iqe", "agents", "host", "cgcivl", "eval", "generation", "memory")
+GROUPS = ("matmul", "iqe", "agents", "compare", "host", "cgcivl", "eval", "generation", "memory")
 
 
 def render_markdown(records: list[dict]) -> str:
@@ -396,6 +453,7 @@ def main(argv=None) -> int:
     parser.add_argument("--json", action="store_true", help="one JSON record per measurement")
     parser.add_argument("--only", choices=GROUPS, action="append")
     parser.add_argument("--sizes", nargs="+", default=list(SIZES), choices=list(SIZES))
+    parser.add_argument("--baseline", default=BASELINE, help="the commit `compare` measures against")
     parser.add_argument("--render", metavar="JSONL", help="print the records of a --json run as markdown tables")
     args = parser.parse_args(argv)
     if args.render:
@@ -416,6 +474,7 @@ def main(argv=None) -> int:
 
     runners = {"matmul": matmul, "iqe": bench_iqe,
                "agents": lambda: bench_agents(args.sizes, peak.get("gflops") or bench_matmul()[0]["value"]),
+               "compare": lambda: bench_compare(args.sizes, args.baseline),
                "host": lambda: bench_host(args.sizes),
                "cgcivl": lambda: [r for size in args.sizes for r in bench_cgcivl_breakdown(size)],
                "eval": lambda: [r for size in args.sizes for r in bench_eval(size=size)],

@@ -7,6 +7,7 @@ from typing import Sequence
 import flax.linen as nn
 import jax
 import jax.numpy as jnp
+import numpy as np
 
 
 def default_init(scale: float = 1.0):
@@ -82,6 +83,19 @@ def gaussian_log_prob(mean, log_std, x):
 def gaussian_sample(key, mean, log_std, temperature):
     """A sample with the std scaled by `temperature`; temperature 0 gives the mean (evaluation)."""
     return mean + temperature * jnp.exp(log_std) * jax.random.normal(key, mean.shape)
+
+
+def apply_on_sets(fn, sets, batched: bool = True, axis: int = -1) -> list:
+    """`[fn(*args) for args in sets]`, computed as one call: the sets' arrays concatenated along their batch
+    axis (axis 0 of every argument), the output split back along the output's batch `axis`. One forward
+    instead of one per set: at the default size a step is bound by the number of ops, not by FLOPs, and
+    a matmul over all rows costs little more than one over a set's. `batched=False` calls `fn` once per
+    set (the plain formulation; the tests check that both give the same losses and gradients)."""
+    if not batched or len(sets) == 1:
+        return [fn(*args) for args in sets]
+    sizes = np.cumsum([args[0].shape[0] for args in sets])[:-1]
+    out = fn(*(jnp.concatenate(parts, axis=0) for parts in zip(*sets)))
+    return jnp.split(out, sizes, axis=axis)
 
 
 def expectile_loss(adv, diff, expectile):

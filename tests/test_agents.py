@@ -113,7 +113,6 @@ def test_hiql_target_is_the_value_mlp_on_the_online_phi(chain):
     """OGBench's HIQL: one phi (goal_rep), shared by the value, its target and the low actor; the target is a
     Polyak copy of the value MLP only, so TD targets move with the online phi and not with the online MLP."""
     from cgcivl.agents.gcivl import expectile_td_loss
-    from cgcivl.agents.hiql import rep_value_td_loss
 
     agent = make_agent("hiql", small_hp("hiql", tau=0.0), action_dim=1)
     state = agent.init(jax.random.PRNGKey(0), chain.observations[:1], chain.observations[:1])
@@ -133,8 +132,7 @@ def test_hiql_target_is_the_value_mlp_on_the_online_phi(chain):
     np.testing.assert_array_equal(target({**after.params, "value": nudge(after.params["value"])}), base)
     # and the TD loss is built from exactly these targets
     hp = agent.hp
-    loss, v = rep_value_td_loss(agent.value_net, after.params, after.target_params["value"], batch,
-                                hp["discount"], hp["expectile"])
+    loss = agent.total_loss(after.params, after.target_params, batch, jax.random.PRNGKey(2))[1]["value_loss"]
     expected = expectile_td_loss(
         agent.value(after.params, batch["observations"], batch["value_goals"]),
         agent.target_value(after.params, after.target_params, batch["observations"], batch["value_goals"]),

@@ -34,15 +34,13 @@ values below -1 / (1 - gamma).
 """
 from __future__ import annotations
 
-import functools
-
 import jax
 import jax.numpy as jnp
-import optax
 
 from cgcivl import nets
-from cgcivl.agents.common import State, apply_gradients, init_state
-from cgcivl.agents.hiql import SubgoalRepValue, rep_value_td_loss
+from cgcivl.agents.common import State, apply_gradients, init_state, make_optimizer
+from cgcivl.agents.gcivl import expectile_td_loss
+from cgcivl.agents.hiql import SubgoalRepValue
 from cgcivl.agents.policies import FlatAWR, Hierarchical
 from cgcivl.sampling import GoalSpec
 
@@ -101,14 +99,14 @@ def value_diagnostics(v_v: dict, v_d: dict, floor: float, mask_low: float, mask_
 
 
 class CGCIVL:
-    def __init__(self, hp: dict, action_dim: int):
+    def __init__(self, hp: dict, action_dim: int, batched: bool = True):
         if hp["policy_value"] not in ("theta_v", "theta_d"):
             raise ValueError(f"cgcivl policy_value {hp['policy_value']!r}: allowed 'theta_v', 'theta_d'")
         if hp["policy_value"] == "theta_d" and not hp["quasimetric_distillation"]:
             raise ValueError("cgcivl policy_value 'theta_d' needs quasimetric_distillation: true")
         if hp["dist_value"] not in DIST_VALUES:
             raise ValueError(f"cgcivl dist_value {hp['dist_value']!r}: allowed {list(DIST_VALUES)}")
-        self.hp = hp
+        self.hp, self.batched = hp, batched
         self.qd = hp["quasimetric_distillation"]
         self.hierarchical = hp["hierarchical"]
         self.floor = -1.0 / (1.0 - hp["discount"])
@@ -120,7 +118,7 @@ class CGCIVL:
                                        hp["low_alpha"])
         else:
             self.policy = FlatAWR(actor_dims, action_dim, hp["const_std"], hp["flat_alpha"])
-        self.optimizer = optax.adam(hp["lr"])
+        self.optimizer = make_optimizer(hp["lr"])
         random = GoalSpec(0.0, 0.0, 1.0, False, hp["discount"])
         self.extra_goals = (("random", random),) + ((("distill", GoalSpec.from_hp(hp, "distill")),) if self.qd else ())
 
@@ -141,6 +139,20 @@ class CGCIVL:
         d = self.dist_net.apply({"params": dist_params}, observations, goals)
         return distance_to_value(d, self.hp["dist_value"], self.hp["discount"])
 
+    def v_theta_d_sets(self, dist_params, pairs: dict) -> dict:
+        """V_d on several (state, goal) sets: one encoder forward on every distinct array (the states the
+        sets share are encoded once) and one IQE head on all pairs. {name: [B]}."""
+        arrays = {}
+        for s, g in pairs.values():
+            arrays.setdefault(id(s), s)
+            arrays.setdefault(id(g), g)
+        encode = lambda x: self.dist_net.apply({"params": dist_params}, x, method=nets.GCIQEValue.encode)  # noqa: E731
+        z = dict(zip(arrays, nets.apply_on_sets(encode, [(a,) for a in arrays.values()], self.batched, axis=0)))
+        distance = lambda zs, zg: self.dist_net.apply({"params": dist_params}, zs, zg,  # noqa: E731
+                                                      method=nets.GCIQEValue.distance)
+        d = nets.apply_on_sets(distance, [(z[id(s)], z[id(g)]) for s, g in pairs.values()], self.batched)
+        return {name: distance_to_value(x, self.hp["dist_value"], self.hp["discount"]) for name, x in zip(pairs, d)}
+
     def goal_values(self, params, observations, goals) -> dict:
         """V_theta_v (and V_theta_d unless `noqd`), each [B]."""
         out = {"V_theta_v": self.v_theta_v(params, observations, goals).mean(0)}
@@ -152,60 +164,62 @@ class CGCIVL:
         hp = self.hp
         return penalty_phi(v, hp["penalty_phi"], hp["penalty_phi_scale"], hp["penalty_phi_offset"])
 
-    def policy_v(self, params, observations, goals):
-        """The value whose advantages extract the policy (no gradient)."""
-        if self.hp["policy_value"] == "theta_d":
-            return self.v_theta_d(params["dist"], observations, goals)
-        return self.v_theta_v(params, observations, goals).mean(0)
-
-    # --- losses ---------------------------------------------------------------------------------------
-    def value_loss(self, params, target_mlp_params, batch, v_d_rand=None):
-        """Eq. (13) for theta_v (phi and the MLP in `params`; V_theta_d from `params['dist']` unless the caller
-        passes `v_d_rand`, and without gradient); with `noqd`, Eq. (11) plus eta * E[phi(V_v(s, g'))] (Eq. 10
-        unconstrained). Returns (loss, info, {goal set: V_v [B]})."""
-        hp, obs = self.hp, batch["observations"]
-        td, v = rep_value_td_loss(self.value_net, params, target_mlp_params, batch, hp["discount"], hp["expectile"])
-        v_rand = self.v_theta_v(params, obs, batch["random_goals"])  # [2, B]
-        if self.qd:
-            if v_d_rand is None:
-                v_d_rand = self.v_theta_d(params["dist"], obs, batch["random_goals"])
-            extra = hp["rho"] * ((v_rand - jax.lax.stop_gradient(v_d_rand)) ** 2).mean(1).sum()
-            name = "align_loss"
+    # --- losses, on values ------------------------------------------------------------------------------
+    def theta_v_loss(self, v, v_t, next_v_t, v_rand, v_d_rand, batch):
+        """Eq. (13) for theta_v: expectile TD (Eq. 11) of the twin V_v(s, g) `v` onto the target's values, plus
+        rho * mean (V_v(s, g') - V_d(s, g'))^2 on random goals (V_d without gradient); with `noqd`
+        (`v_d_rand` None), Eq. (11) plus eta * E[phi(V_v(s, g'))] (Eq. 10 unconstrained). Twin values [2, B]."""
+        hp = self.hp
+        td = expectile_td_loss(v, v_t, next_v_t, batch["rewards"], batch["masks"], hp["discount"], hp["expectile"])
+        if v_d_rand is not None:
+            extra, name = hp["rho"] * ((v_rand - jax.lax.stop_gradient(v_d_rand)) ** 2).mean(1).sum(), "align_loss"
         else:
-            extra = hp["eta"] * self.phi(v_rand).mean(1).sum()
-            name = "penalty_loss"
+            extra, name = hp["eta"] * self.phi(v_rand).mean(1).sum(), "penalty_loss"
         info = {"td_loss": td, name: extra, "v_mean": v.mean(), "v_random_goal": v_rand.mean()}
-        return td + extra, info, {"td": v.mean(0), "random": v_rand.mean(0)}
+        return td + extra, info
 
-    def dist_loss(self, dist_params, frozen, batch):
-        """Eq. (12) for theta_d: masked distillation of V_v (from `frozen`, no gradient) on p_m^alpha_d pairs
-        + eta * E[phi(V_d(s, g'))]. Returns (loss, info, {goal set: V_d [B]}, V_v on the distillation goals)."""
-        hp, obs = self.hp, batch["observations"]
-        v_target = self.v_theta_v(frozen, obs, batch["distill_goals"]).mean(0)
-        v_d = self.v_theta_d(dist_params, obs, batch["distill_goals"])
-        distill, masked = distillation_loss(v_target, v_d, hp["distill_mask_low"], hp["distill_mask_high"])
-        v_d_rand = self.v_theta_d(dist_params, obs, batch["random_goals"])
+    def theta_d_loss(self, v_target, v_d, v_d_rand):
+        """Eq. (12) for theta_d: masked distillation of V_v (`v_target`, no gradient) into V_d on p_m^alpha_d
+        pairs + eta * E[phi(V_d(s, g'))]. Values [B]."""
+        hp = self.hp
+        distill, masked = distillation_loss(jax.lax.stop_gradient(v_target), v_d, hp["distill_mask_low"],
+                                            hp["distill_mask_high"])
         penalty = hp["eta"] * self.phi(v_d_rand).mean()
-        info = {"distill_loss": distill, "penalty_loss": penalty, "distill_masked": masked, "vd_mean": v_d.mean(),
-                "vd_random_goal": v_d_rand.mean()}
-        return distill + penalty, info, {"distill": v_d, "random": v_d_rand}, v_target
-
-    def actor_loss(self, params, frozen, batch):
-        """Eq. (14) + (15), or the flat AWR of `nohf`, with advantages from the frozen `policy_value`."""
-        v_fn = functools.partial(self.policy_v, frozen)
-        if not self.hierarchical:
-            return self.policy.loss(params, v_fn, batch)
-        return self.policy.loss(params, v_fn, functools.partial(self.value_net.rep, frozen["goal_rep"]), batch)
+        return distill + penalty, {"distill_loss": distill, "penalty_loss": penalty, "distill_masked": masked,
+                                   "vd_mean": v_d.mean(), "vd_random_goal": v_d_rand.mean()}
 
     def total_loss(self, params, target_params, batch, rng):
-        hp, frozen = self.hp, jax.lax.stop_gradient(params)
-        loss, info, v_d, v_v = 0.0, {}, {}, {}
-        if self.qd:  # theta_d first: its V_theta_d(s, g') also serves Eq. 13's alignment (no second forward)
-            loss, info, v_d, v_v["distill"] = self.dist_loss(params["dist"], frozen, batch)
-            v_d["td"] = self.v_theta_d(frozen["dist"], batch["observations"], batch["value_goals"])  # diagnostics
-        v_loss, v_info, v_v_sets = self.value_loss(params, target_params["value"], batch, v_d.get("random"))
-        v_v.update(v_v_sets)
-        a_loss, a_info = self.actor_loss(params, frozen, batch)
+        """Algorithm 1's four losses, summed (each network's gradient comes from its own loss). Each network
+        runs one forward per parameter set: theta_v (phi and MLP) with gradient on the TD and random goals,
+        without on the distillation goals and the policy's pairs; its target on (s', g), (s, g); theta_d on
+        the distillation, random and TD goals (the latter for the diagnostics)."""
+        hp, obs = self.hp, batch["observations"]
+        pol_sets = self.policy.value_sets(batch)
+        rep_sets = self.policy.rep_sets(batch) if self.hierarchical else {}
+        distill_set = {"distill": (obs, batch["distill_goals"])} if self.qd else {}
+        policy_from_v = hp["policy_value"] == "theta_v"
+        grad, reps, frozen_v, (next_v_t, v_t) = self.value_net.forward(
+            params, target_params["value"], batch,
+            {"td": (obs, batch["value_goals"]), "random": (obs, batch["random_goals"])},
+            {**pol_sets, **rep_sets, **distill_set}, (list(pol_sets) if policy_from_v else []) + list(distill_set),
+            self.batched)
+        v, v_rand = grad["td"], grad["random"]
+        v_v, v_d, loss, info = {"td": v.mean(0), "random": v_rand.mean(0)}, {}, 0.0, {}
+        if self.qd:
+            v_d = self.v_theta_d_sets(params["dist"], {"distill": (obs, batch["distill_goals"]),
+                                                       "random": (obs, batch["random_goals"]),
+                                                       "td": (obs, batch["value_goals"])})
+            loss, info = self.theta_d_loss(frozen_v["distill"], v_d["distill"], v_d["random"])
+            v_v["distill"] = frozen_v["distill"]
+        v_loss, v_info = self.theta_v_loss(v, v_t, next_v_t, v_rand, v_d.get("random"), batch)
+        if policy_from_v:
+            pol_values = {k: frozen_v[k] for k in pol_sets}
+        else:
+            pol_values = self.v_theta_d_sets(jax.lax.stop_gradient(params["dist"]), pol_sets)
+        if self.hierarchical:  # Eq. (14) + (15); the low level reads phi(s, s_{t+k}) without gradient
+            a_loss, a_info = self.policy.loss(params, pol_values, reps["high_target"], reps["low_cur"], batch)
+        else:
+            a_loss, a_info = self.policy.loss(params, pol_values, batch)
         diagnostics = value_diagnostics(v_v, v_d, self.floor, hp["distill_mask_low"], hp["distill_mask_high"])
         return loss + v_loss + a_loss, {**info, **v_info, **a_info, **diagnostics}
 

@@ -20,6 +20,12 @@ class State(NamedTuple):
     step: jax.Array
 
 
+def make_optimizer(lr: float):
+    """Adam (OGBench's optimizer for every agent), applied to all parameters as one flat vector: the same
+    elementwise update, a handful of fused ops instead of a handful per parameter leaf."""
+    return optax.flatten(optax.adam(lr))
+
+
 def init_state(key, params: dict, target_names: tuple[str, ...], optimizer) -> State:
     # Targets get their own buffers: the state is donated, and donated buffers must not alias.
     target = {name: jax.tree_util.tree_map(jnp.copy, params[name]) for name in target_names}

@@ -13,7 +13,8 @@ import jax.numpy as jnp
 import optax
 
 from cgcivl import nets
-from cgcivl.agents.common import State, apply_gradients, awr_weight, clip_actions, init_state, policy_actions
+from cgcivl.agents.common import (State, apply_gradients, awr_weight, clip_actions, init_state, make_optimizer,
+                                  policy_actions)
 
 
 def binary_nce_loss(phi, psi):
@@ -27,15 +28,15 @@ def binary_nce_loss(phi, psi):
 
 
 class CRL:
-    def __init__(self, hp: dict, action_dim: int):
+    def __init__(self, hp: dict, action_dim: int, batched: bool = True):
         if hp["actor_loss"] not in ("ddpgbc", "awr"):
             raise ValueError(f"crl actor_loss {hp['actor_loss']!r}: allowed 'ddpgbc', 'awr'")
-        self.hp = hp
+        self.hp, self.batched = hp, batched
         dims = tuple(hp["value_hidden_dims"])
         self.critic_net = nets.GCBilinearValue(dims, hp["latent_dim"], hp["layer_norm"], num_ensemble=2)
         self.value_net = nets.GCBilinearValue(dims, hp["latent_dim"], hp["layer_norm"], num_ensemble=1)
         self.actor_net = nets.GCGaussianActor(tuple(hp["actor_hidden_dims"]), action_dim, const_std=hp["const_std"])
-        self.optimizer = optax.adam(hp["lr"])
+        self.optimizer = make_optimizer(hp["lr"])
 
     @property
     def uses_value(self) -> bool:

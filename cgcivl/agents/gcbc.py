@@ -6,17 +6,16 @@ Maximise log pi(a | s, g) of dataset actions, with goals drawn from the same tra
 from __future__ import annotations
 
 import jax
-import optax
 
 from cgcivl import nets
-from cgcivl.agents.common import State, apply_gradients, clip_actions, init_state
+from cgcivl.agents.common import State, apply_gradients, clip_actions, init_state, make_optimizer
 
 
 class GCBC:
-    def __init__(self, hp: dict, action_dim: int):
-        self.hp = hp
+    def __init__(self, hp: dict, action_dim: int, batched: bool = True):
+        self.hp, self.batched = hp, batched
         self.actor_net = nets.GCGaussianActor(tuple(hp["actor_hidden_dims"]), action_dim, const_std=hp["const_std"])
-        self.optimizer = optax.adam(hp["lr"])
+        self.optimizer = make_optimizer(hp["lr"])
 
     def init(self, key, observations, goals) -> State:
         k_actor, k_state = jax.random.split(key)

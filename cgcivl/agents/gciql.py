@@ -9,10 +9,10 @@ from __future__ import annotations
 
 import jax
 import jax.numpy as jnp
-import optax
 
 from cgcivl import nets
-from cgcivl.agents.common import State, apply_gradients, awr_weight, clip_actions, init_state, policy_actions
+from cgcivl.agents.common import (State, apply_gradients, awr_weight, clip_actions, init_state, make_optimizer,
+                                  policy_actions)
 
 
 def iql_critic_loss(q, rewards, masks, next_v, discount):
@@ -22,15 +22,15 @@ def iql_critic_loss(q, rewards, masks, next_v, discount):
 
 
 class GCIQL:
-    def __init__(self, hp: dict, action_dim: int):
+    def __init__(self, hp: dict, action_dim: int, batched: bool = True):
         if hp["actor_loss"] not in ("ddpgbc", "awr"):
             raise ValueError(f"gciql actor_loss {hp['actor_loss']!r}: allowed 'ddpgbc', 'awr'")
-        self.hp = hp
+        self.hp, self.batched = hp, batched
         dims = tuple(hp["value_hidden_dims"])
         self.value_net = nets.GCValue(dims, layer_norm=hp["layer_norm"], num_ensemble=1)
         self.critic_net = nets.GCValue(dims, layer_norm=hp["layer_norm"], num_ensemble=2)
         self.actor_net = nets.GCGaussianActor(tuple(hp["actor_hidden_dims"]), action_dim, const_std=hp["const_std"])
-        self.optimizer = optax.adam(hp["lr"])
+        self.optimizer = make_optimizer(hp["lr"])
 
     def init(self, key, observations, goals) -> State:
         k_v, k_q, k_a, k_state = jax.random.split(key, 4)

@@ -10,11 +10,12 @@ mean of the twin values (no gradient), on goals from the actor's goal distributi
 """
 from __future__ import annotations
 
+import functools
+
 import jax
-import optax
 
 from cgcivl import nets
-from cgcivl.agents.common import State, apply_gradients, init_state
+from cgcivl.agents.common import State, apply_gradients, init_state, make_optimizer
 from cgcivl.agents.policies import FlatAWR
 
 
@@ -29,13 +30,14 @@ def expectile_td_loss(v, v_target, next_v_target, rewards, masks, discount, expe
 
 
 class GCIVL:
-    """Pure functions over a `State`; `hp` is the cell's resolved hyperparameter dict."""
+    """Pure functions over a `State`; `hp` is the cell's resolved hyperparameter dict. `batched`: evaluate a
+    network's several (state, goal) sets in one forward (nets.apply_on_sets), or one forward per set."""
 
-    def __init__(self, hp: dict, action_dim: int):
-        self.hp = hp
+    def __init__(self, hp: dict, action_dim: int, batched: bool = True):
+        self.hp, self.batched = hp, batched
         self.value_net = nets.GCValue(tuple(hp["value_hidden_dims"]), layer_norm=hp["layer_norm"], num_ensemble=2)
         self.policy = FlatAWR(hp["actor_hidden_dims"], action_dim, hp["const_std"], hp["alpha"])
-        self.optimizer = optax.adam(hp["lr"])
+        self.optimizer = make_optimizer(hp["lr"])
 
     def init(self, key, observations, goals) -> State:
         k_value, k_actor, k_state = jax.random.split(key, 3)
@@ -51,10 +53,12 @@ class GCIVL:
         return {"V": self.value(params["value"], observations, goals).mean(0)}
 
     def value_loss(self, value_params, target_value_params, batch):
-        """Eq. (11): expectile TD regression of the twin V onto targets from the target network."""
-        next_v_t = self.value(target_value_params, batch["next_observations"], batch["value_goals"])  # [2, B]
-        v_t = self.value(target_value_params, batch["observations"], batch["value_goals"])
-        v = self.value(value_params, batch["observations"], batch["value_goals"])
+        """Eq. (11): expectile TD regression of the twin V onto targets from the target network (one forward
+        of the target on (s', g) and (s, g))."""
+        obs, goals = batch["observations"], batch["value_goals"]
+        next_v_t, v_t = nets.apply_on_sets(functools.partial(self.value, target_value_params),
+                                           [(batch["next_observations"], goals), (obs, goals)], self.batched)
+        v = self.value(value_params, obs, goals)
         loss = expectile_td_loss(v, v_t, next_v_t, batch["rewards"], batch["masks"], self.hp["discount"],
                                  self.hp["expectile"])
         return loss, {"value_loss": loss, "v_mean": v.mean(), "v_max": v.max(), "v_min": v.min()}
@@ -62,7 +66,9 @@ class GCIVL:
     def total_loss(self, params, target_params, batch, rng):
         value_loss, value_info = self.value_loss(params["value"], target_params["value"], batch)
         frozen = jax.lax.stop_gradient(params["value"])
-        actor_loss, actor_info = self.policy.loss(params, lambda o, g: self.value(frozen, o, g).mean(0), batch)
+        sets = self.policy.value_sets(batch)
+        values = nets.apply_on_sets(lambda o, g: self.value(frozen, o, g).mean(0), list(sets.values()), self.batched)
+        actor_loss, actor_info = self.policy.loss(params, dict(zip(sets, values)), batch)
         return value_loss + actor_loss, {**value_info, **actor_info}
 
     def update(self, state: State, batch) -> tuple[State, dict]:

@@ -13,10 +13,9 @@ from __future__ import annotations
 import functools
 
 import jax
-import optax
 
 from cgcivl import nets
-from cgcivl.agents.common import State, apply_gradients, init_state
+from cgcivl.agents.common import State, apply_gradients, init_state, make_optimizer
 from cgcivl.agents.gcivl import expectile_td_loss
 from cgcivl.agents.policies import Hierarchical
 
@@ -40,32 +39,53 @@ class SubgoalRepValue:
         """phi([s; g]), [B, rep_dim]."""
         return self.rep_net.apply({"params": rep_params}, observations, goals)
 
+    def mlp_apply(self, mlp_params, observations, reps):
+        """Twin MLP([s; z]), [2, B]."""
+        return self.mlp.apply({"params": mlp_params}, observations, reps)
+
     def __call__(self, rep_params, mlp_params, observations, goals):
         """Twin V(s, g), [2, B], with phi from `rep_params` and the MLP from `mlp_params` (online or target)."""
-        return self.mlp.apply({"params": mlp_params}, observations, self.rep(rep_params, observations, goals))
+        return self.mlp_apply(mlp_params, observations, self.rep(rep_params, observations, goals))
 
-
-def rep_value_td_loss(value: SubgoalRepValue, params: dict, target_mlp_params, batch, discount, expectile):
-    """Eq. (11) for a SubgoalRepValue: the online phi and MLP regress onto targets from the target MLP on the
-    online phi (OGBench: the target network holds no phi of its own), with no gradient through the
-    targets. Returns (loss, online values [2, B])."""
-    rep_t = jax.lax.stop_gradient(params["goal_rep"])
-    next_v_t = value(rep_t, target_mlp_params, batch["next_observations"], batch["value_goals"])
-    v_t = value(rep_t, target_mlp_params, batch["observations"], batch["value_goals"])
-    v = value(params["goal_rep"], params["value"], batch["observations"], batch["value_goals"])
-    loss = expectile_td_loss(v, v_t, next_v_t, batch["rewards"], batch["masks"], discount, expectile)
-    return loss, v
+    def forward(self, params: dict, target_mlp_params, batch, grad_sets: dict, frozen_sets: dict,
+                frozen_value_names, batched: bool = True):
+        """Every value a HIQL-style loss reads, with one forward of phi and of the MLP per parameter set:
+          grad     phi and MLP with gradient on `grad_sets` (must hold "td": (s, g) of the TD batch),
+          frozen   phi without gradient on "next_td" = (s', g) and every pair of `frozen_sets`, the MLP
+                   without gradient on the pairs named in `frozen_value_names`,
+          target   the target MLP on the online phi of (s', g) and (s, g) (the latter is the grad pass's
+                   phi, not computed again).
+        Returns (grad values {name: [2, B]}, frozen reps {name: [B, k]}, frozen values {name: [B], the twin
+        mean}, (V_target(s', g), V_target(s, g)), each [2, B])."""
+        sg = jax.lax.stop_gradient
+        on_sets = functools.partial(nets.apply_on_sets, batched=batched)
+        obs, nobs, goals = batch["observations"], batch["next_observations"], batch["value_goals"]
+        grad_reps = dict(zip(grad_sets, on_sets(functools.partial(self.rep, params["goal_rep"]),
+                                                list(grad_sets.values()), axis=0)))
+        frozen_all = {"next_td": (nobs, goals), **frozen_sets}
+        reps = dict(zip(frozen_all, on_sets(functools.partial(self.rep, sg(params["goal_rep"])),
+                                            list(frozen_all.values()), axis=0)))
+        grad_values = on_sets(functools.partial(self.mlp_apply, params["value"]),
+                              [(grad_sets[k][0], grad_reps[k]) for k in grad_sets])
+        next_v_t, v_t = on_sets(functools.partial(self.mlp_apply, target_mlp_params),
+                                [(nobs, reps["next_td"]), (obs, sg(grad_reps["td"]))])
+        frozen_mlp = sg(params["value"])
+        frozen_values = on_sets(lambda o, z: self.mlp_apply(frozen_mlp, o, z).mean(0),
+                                [(frozen_all[k][0], reps[k]) for k in frozen_value_names])
+        return (dict(zip(grad_sets, grad_values)), reps, dict(zip(frozen_value_names, frozen_values)),
+                (next_v_t, v_t))
 
 
 class HIQL:
-    """Pure functions over a `State`; `hp` is the cell's resolved hyperparameter dict."""
+    """Pure functions over a `State`; `hp` is the cell's resolved hyperparameter dict. `batched`: one
+    forward per network and parameter set (nets.apply_on_sets), or one per (state, goal) set."""
 
-    def __init__(self, hp: dict, action_dim: int):
-        self.hp = hp
+    def __init__(self, hp: dict, action_dim: int, batched: bool = True):
+        self.hp, self.batched = hp, batched
         self.value_net = SubgoalRepValue(hp["value_hidden_dims"], hp["rep_dim"], hp["layer_norm"])
         self.policy = Hierarchical(hp["actor_hidden_dims"], hp["rep_dim"], action_dim, hp["const_std"],
                                    hp["high_alpha"], hp["low_alpha"])
-        self.optimizer = optax.adam(hp["lr"])
+        self.optimizer = make_optimizer(hp["lr"])
 
     def init(self, key, observations, goals) -> State:
         k_value, k_actor, k_state = jax.random.split(key, 3)
@@ -84,14 +104,19 @@ class HIQL:
         return {"V": self.value(params, observations, goals).mean(0)}
 
     def total_loss(self, params, target_params, batch, rng):
+        """Eq. (11) for phi and the value MLP (targets: the target MLP on the online phi, no gradient), and
+        the hierarchical AWR of Eq. (14, 15) on the frozen online value."""
         hp = self.hp
-        value_loss, v = rep_value_td_loss(self.value_net, params, target_params["value"], batch, hp["discount"],
-                                          hp["expectile"])
-        frozen = jax.lax.stop_gradient(params)
-        v_fn = lambda o, g: self.value(frozen, o, g).mean(0)  # noqa: E731
-        rep_fn = functools.partial(self.value_net.rep, frozen["goal_rep"])
-        low_rep_fn = functools.partial(self.value_net.rep, params["goal_rep"]) if hp["low_actor_rep_grad"] else None
-        actor_loss, ai = self.policy.loss(params, v_fn, rep_fn, batch, low_rep_fn)
+        pol_sets = self.policy.value_sets(batch)
+        grad, reps, values, (next_v_t, v_t) = self.value_net.forward(
+            params, target_params["value"], batch, {"td": (batch["observations"], batch["value_goals"])},
+            {**pol_sets, **self.policy.rep_sets(batch)}, list(pol_sets), self.batched)
+        v = grad["td"]
+        value_loss = expectile_td_loss(v, v_t, next_v_t, batch["rewards"], batch["masks"], hp["discount"],
+                                       hp["expectile"])
+        low_reps = (self.value_net.rep(params["goal_rep"], batch["observations"], batch["low_actor_goals"])
+                    if hp["low_actor_rep_grad"] else reps["low_cur"])
+        actor_loss, ai = self.policy.loss(params, values, reps["high_target"], low_reps, batch)
         vi = {"value_loss": value_loss, "v_mean": v.mean(), "v_max": v.max(), "v_min": v.min()}
         return value_loss + actor_loss, {**vi, **ai}
 

@@ -6,7 +6,8 @@ z = phi([s; s_{t+k}]) with weight exp(high_alpha * (V(s_{t+k}, g) - V(s, g))); t
 pi^l(a | s, z), z = phi([s; s_{t+k}]), regresses dataset actions with weight
 exp(low_alpha * (V(s', s_{t+k}) - V(s, s_{t+k}))). Acting samples z, length-normalises it, then acts.
 
-`v_fn(observations, goals) -> [B]` is the (frozen) value the advantages come from; `rep_fn` is phi.
+A policy names the (state, goal) sets its advantages need (`value_sets`); the agent evaluates its frozen
+value on all of them in one forward and passes the values back to `loss` by name.
 """
 from __future__ import annotations
 
@@ -16,9 +17,9 @@ from cgcivl import nets
 from cgcivl.agents.common import awr_weight, clip_actions
 
 
-def awr_regression(actor_net, actor_params, v_fn, obs, goals, next_obs, inputs, targets, alpha):
-    """-E[exp(alpha * (V(next_obs, goals) - V(obs, goals))) log pi(targets | obs, inputs)]."""
-    adv = jax.lax.stop_gradient(v_fn(next_obs, goals) - v_fn(obs, goals))
+def awr_regression(actor_net, actor_params, v_next, v_cur, obs, inputs, targets, alpha):
+    """-E[exp(alpha * (V(next) - V(cur))) log pi(targets | obs, inputs)], the values given (no gradient)."""
+    adv = jax.lax.stop_gradient(v_next - v_cur)
     mean, log_std = actor_net.apply({"params": actor_params}, obs, inputs)
     log_prob = nets.gaussian_log_prob(mean, log_std, targets)
     return -(awr_weight(adv, alpha) * log_prob).mean(), adv, log_prob
@@ -32,10 +33,15 @@ class FlatAWR:
     def init(self, key, observations, goals) -> dict:
         return {"actor": self.net.init(key, observations, goals)["params"]}
 
-    def loss(self, params, v_fn, batch):
-        loss, adv, log_prob = awr_regression(self.net, params["actor"], v_fn, batch["observations"],
-                                             batch["actor_goals"], batch["next_observations"],
-                                             batch["actor_goals"], batch["actions"], self.alpha)
+    @staticmethod
+    def value_sets(batch) -> dict:
+        """The (state, goal) pairs whose values the advantage needs, by name."""
+        return {"next": (batch["next_observations"], batch["actor_goals"]),
+                "cur": (batch["observations"], batch["actor_goals"])}
+
+    def loss(self, params, values: dict, batch):
+        loss, adv, log_prob = awr_regression(self.net, params["actor"], values["next"], values["cur"],
+                                             batch["observations"], batch["actor_goals"], batch["actions"], self.alpha)
         return loss, {"actor_loss": loss, "adv": adv.mean(), "bc_log_prob": log_prob.mean()}
 
     def act(self, params, observations, goals, key, temperature=0.0):
@@ -56,17 +62,28 @@ class Hierarchical:
         return {"high_actor": self.high_net.init(k_high, observations, goals)["params"],
                 "low_actor": self.low_net.init(k_low, observations, z)["params"]}
 
-    def loss(self, params, v_fn, rep_fn, batch, low_rep_fn=None):
-        """Eq. (14) + Eq. (15). `low_rep_fn` (default `rep_fn`) encodes the low level's subgoals; HIQL
-        passes one with gradients when `low_actor_rep_grad`."""
+    @staticmethod
+    def value_sets(batch) -> dict:
+        """The (state, goal) pairs whose values the two advantages need, by name. `low_cur` is also the
+        pair whose phi the low level reads."""
+        return {"high_next": (batch["high_actor_targets"], batch["high_actor_goals"]),
+                "high_cur": (batch["observations"], batch["high_actor_goals"]),
+                "low_next": (batch["next_observations"], batch["low_actor_goals"]),
+                "low_cur": (batch["observations"], batch["low_actor_goals"])}
+
+    @staticmethod
+    def rep_sets(batch) -> dict:
+        """The pairs phi([s; g]) is read on beside the value sets: the high level's regression targets."""
+        return {"high_target": (batch["observations"], batch["high_actor_targets"])}
+
+    def loss(self, params, values: dict, high_target_reps, low_reps, batch):
+        """Eq. (14) + Eq. (15), with the values of `value_sets` and the subgoal representations given."""
         obs = batch["observations"]
-        high_targets = jax.lax.stop_gradient(rep_fn(obs, batch["high_actor_targets"]))
-        high, high_adv, _ = awr_regression(self.high_net, params["high_actor"], v_fn, obs, batch["high_actor_goals"],
-                                           batch["high_actor_targets"], batch["high_actor_goals"], high_targets,
-                                           self.high_alpha)
-        low_reps = (low_rep_fn or rep_fn)(obs, batch["low_actor_goals"])
-        low, low_adv, _ = awr_regression(self.low_net, params["low_actor"], v_fn, obs, batch["low_actor_goals"],
-                                         batch["next_observations"], low_reps, batch["actions"], self.low_alpha)
+        high, high_adv, _ = awr_regression(self.high_net, params["high_actor"], values["high_next"],
+                                           values["high_cur"], obs, batch["high_actor_goals"],
+                                           jax.lax.stop_gradient(high_target_reps), self.high_alpha)
+        low, low_adv, _ = awr_regression(self.low_net, params["low_actor"], values["low_next"], values["low_cur"],
+                                         obs, low_reps, batch["actions"], self.low_alpha)
         return high + low, {"high_actor_loss": high, "high_adv": high_adv.mean(), "low_actor_loss": low,
                             "low_adv": low_adv.mean()}
 

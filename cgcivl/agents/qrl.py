@@ -10,12 +10,14 @@ or by AWR on -d.
 """
 from __future__ import annotations
 
+import functools
+
 import jax
 import jax.numpy as jnp
-import optax
 
 from cgcivl import nets
-from cgcivl.agents.common import State, apply_gradients, awr_weight, clip_actions, init_state, policy_actions
+from cgcivl.agents.common import (State, apply_gradients, awr_weight, clip_actions, init_state, make_optimizer,
+                                  policy_actions)
 
 
 def qrl_value_losses(d_neg, d_pos, lam, eps):
@@ -30,18 +32,18 @@ def qrl_value_losses(d_neg, d_pos, lam, eps):
 
 
 class QRL:
-    def __init__(self, hp: dict, action_dim: int):
+    def __init__(self, hp: dict, action_dim: int, batched: bool = True):
         if hp["actor_loss"] not in ("ddpgbc", "awr"):
             raise ValueError(f"qrl actor_loss {hp['actor_loss']!r}: allowed 'ddpgbc', 'awr'")
         if hp["quasimetric_type"] != "iqe":
             raise ValueError(f"qrl quasimetric_type {hp['quasimetric_type']!r}: allowed 'iqe'")
-        self.hp = hp
+        self.hp, self.batched = hp, batched
         dims = tuple(hp["value_hidden_dims"])
         self.value_net = nets.GCIQEValue(dims, hp["latent_dim"], hp["iqe_dim_per_component"], hp["layer_norm"])
         self.dynamics_net = nets.MLP((*dims, hp["latent_dim"]), activate_final=False, layer_norm=hp["layer_norm"])
         self.lam_net = nets.Scalar(0.0)  # log lambda
         self.actor_net = nets.GCGaussianActor(tuple(hp["actor_hidden_dims"]), action_dim, const_std=hp["const_std"])
-        self.optimizer = optax.adam(hp["lr"])
+        self.optimizer = make_optimizer(hp["lr"])
 
     def init(self, key, observations, goals) -> State:
         k_v, k_dyn, k_a, k_state = jax.random.split(key, 4)
@@ -71,28 +73,30 @@ class QRL:
     def predict_next(self, dynamics_params, z, actions):
         return z + self.dynamics_net.apply({"params": dynamics_params}, jnp.concatenate([z, actions], -1))
 
-    def value_loss(self, value_params, log_lambda_params, z_obs, z_next, batch):
-        d_neg = self.distance(value_params, z_obs, self.encode(value_params, batch["value_goals"]))
-        d_pos = self.distance(value_params, z_obs, z_next)
+    def value_loss(self, d_neg, d_pos, log_lambda_params):
+        """The shaped QRL objective on distances to random goals `d_neg` and one-step distances `d_pos`."""
         lam = jnp.exp(self.lam_net.apply({"params": log_lambda_params}))
         value_loss, lam_loss, d_pos_loss = qrl_value_losses(d_neg, d_pos, lam, self.hp["eps"])
         return value_loss + lam_loss, {"value_loss": value_loss, "d_neg": d_neg.mean(), "d_pos": d_pos.mean(),
                                        "d_pos_loss": d_pos_loss, "lambda": lam}
 
-    def dynamics_loss(self, value_params, dynamics_params, z_obs, z_next, actions):
-        pred = self.predict_next(dynamics_params, z_obs, actions)
-        d = self.distance(value_params, z_next, pred) + self.distance(value_params, pred, z_next)
-        loss = d.mean() / 2
+    @staticmethod
+    def dynamics_loss(d_next_pred, d_pred_next):
+        """Latent dynamics: the symmetrised distance between phi(s') and its prediction."""
+        loss = (d_next_pred + d_pred_next).mean() / 2
         return loss, {"dynamics_loss": loss}
 
-    def actor_loss(self, actor_params, value_params, dynamics_params, batch, rng):
+    def actor_loss(self, actor_params, value_params, dynamics_params, z_obs, z_next, batch, rng):
+        """DDPG+BC through the latent dynamics, or AWR on -d; the encoder and IQE head frozen, phi(s) and
+        phi(s') given (the value pass's, without gradient), phi(g) encoded here."""
         obs, goals = batch["observations"], batch["actor_goals"]
         mean, log_std = self.actor_net.apply({"params": actor_params}, obs, goals)
         log_prob = nets.gaussian_log_prob(mean, log_std, batch["actions"])
-        z_obs, z_goal = self.encode(value_params, obs), self.encode(value_params, goals)
+        z_goal = self.encode(value_params, goals)
         if self.hp["actor_loss"] == "awr":
-            adv = self.distance(value_params, z_obs, z_goal) - self.distance(
-                value_params, self.encode(value_params, batch["next_observations"]), z_goal)
+            d_cur, d_next = nets.apply_on_sets(functools.partial(self.distance, value_params),
+                                               [(z_obs, z_goal), (z_next, z_goal)], self.batched)
+            adv = d_cur - d_next
             loss = -(awr_weight(adv, self.hp["alpha"]) * log_prob).mean()
             return loss, {"actor_loss": loss, "adv": adv.mean()}
         actions = policy_actions(rng, mean, log_std, self.hp["const_std"])
@@ -101,13 +105,20 @@ class QRL:
         return loss, {"actor_loss": loss, "q_loss": q_loss, "bc_loss": bc_loss}
 
     def total_loss(self, params, target_params, batch, rng):
+        """One encoder forward on s, s' and the random goals and one IQE head on all four distances serve the
+        value and dynamics losses (both train phi); the actor reads them without gradient."""
         sg = jax.lax.stop_gradient
-        # One encoding of s and s' serves the value and dynamics losses (both train phi).
-        z_obs = self.encode(params["value"], batch["observations"])
-        z_next = self.encode(params["value"], batch["next_observations"])
-        value_loss, vi = self.value_loss(params["value"], params["log_lambda"], z_obs, z_next, batch)
-        dyn_loss, di = self.dynamics_loss(params["value"], params["dynamics"], z_obs, z_next, batch["actions"])
-        actor_loss, ai = self.actor_loss(params["actor"], sg(params["value"]), sg(params["dynamics"]), batch, rng)
+        on_sets = functools.partial(nets.apply_on_sets, batched=self.batched)
+        encode = functools.partial(self.encode, params["value"])
+        z_obs, z_next, z_goal = on_sets(encode, [(batch["observations"],), (batch["next_observations"],),
+                                                 (batch["value_goals"],)], axis=0)
+        pred = self.predict_next(params["dynamics"], z_obs, batch["actions"])
+        d_neg, d_pos, d_next_pred, d_pred_next = on_sets(functools.partial(self.distance, params["value"]), [
+            (z_obs, z_goal), (z_obs, z_next), (z_next, pred), (pred, z_next)])
+        value_loss, vi = self.value_loss(d_neg, d_pos, params["log_lambda"])
+        dyn_loss, di = self.dynamics_loss(d_next_pred, d_pred_next)
+        actor_loss, ai = self.actor_loss(params["actor"], sg(params["value"]), sg(params["dynamics"]), sg(z_obs),
+                                         sg(z_next), batch, rng)
         return value_loss + dyn_loss + actor_loss, {**vi, **di, **ai}
 
     def update(self, state: State, batch) -> tuple[State, dict]:

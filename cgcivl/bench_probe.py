@@ -1,0 +1,91 @@
+"""One agent's training throughput and op count, measured with whichever `cgcivl` is first on sys.path.
+
+`python -m cgcivl.bench --only compare` runs this file as a script in a subprocess once against this tree
+and once against an earlier commit's (`--tree DIR`), with the same hyperparameters (`--hp JSON`, resolved
+by this tree), so both versions are timed by the same code on the same data. It uses only the API every
+version has: make_agent, batch_spec, train_chunk, sampling.from_ogbench.
+
+    python cgcivl/bench_probe.py --tree DIR --method cgcivl --hp '{...}' --steps 100
+prints one JSON line: steps_per_s (best of `--reps` timed chunks), entry_ops (instructions of one compiled
+update, sampling included), flops (XLA's count for one update).
+"""
+from __future__ import annotations
+
+import argparse
+import functools
+import json
+import os
+import sys
+import time
+
+
+def synthetic_data(num_traj: int = 1000, length: int = 1000, ob_dim: int = 2, act_dim: int = 2):
+    """Pointmaze's shapes: 1000 trajectories of 1000 steps, obs dim 2, action dim 2 (random values)."""
+    import numpy as np
+
+    from cgcivl import sampling
+
+    rng = np.random.default_rng(0)
+    obs = rng.normal(size=(num_traj * length, ob_dim)).astype(np.float32)
+    terminals = np.zeros(num_traj * length, np.float32)
+    terminals[length - 1::length] = 1.0
+    return sampling.from_ogbench({"observations": obs, "next_observations": obs,
+                                  "actions": rng.uniform(-1, 1, (len(obs), act_dim)).astype(np.float32),
+                                  "terminals": terminals})
+
+
+def entry_ops(compiled_text: str) -> int:
+    """Instructions of the entry computation of a compiled HLO module (its fusions count once each)."""
+    entry = compiled_text[compiled_text.index("ENTRY"):]
+    entry = entry[:entry.index("\n}\n")]
+    return sum(1 for line in entry.splitlines()[1:] if " = " in line)
+
+
+def probe(method: str, hp: dict, steps: int, reps: int = 3, min_time: float = 2.0) -> dict:
+    import jax
+
+    from cgcivl import sampling
+    from cgcivl.agents import batch_spec, make_agent
+    from cgcivl.train import train_chunk
+
+    data = synthetic_data()
+    agent = make_agent(method, hp, data.actions.shape[1])
+    spec = batch_spec(agent)
+    state = agent.init(jax.random.PRNGKey(0), data.observations[:1], data.observations[:1])
+    one = jax.jit(lambda st, key: agent.update(st, sampling.sample_batch(key, data, spec))).lower(
+        state, jax.random.PRNGKey(0)).compile()
+    cost = one.cost_analysis()
+    cost = cost[0] if isinstance(cost, (list, tuple)) else cost
+    chunk = jax.jit(functools.partial(train_chunk, agent, spec, steps))
+    key = jax.random.PRNGKey(1)
+    jax.block_until_ready(chunk(state, key, data)[2])  # compile
+    best = 0.0
+    for _ in range(reps):
+        n, start = 0, time.perf_counter()
+        while n == 0 or time.perf_counter() - start < min_time:
+            jax.block_until_ready(chunk(state, key, data)[2])
+            n += 1
+        best = max(best, n * steps / (time.perf_counter() - start))
+    return {"steps_per_s": best, "entry_ops": entry_ops(one.as_text()), "flops": float(cost.get("flops", 0.0))}
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
+    parser.add_argument("--tree", required=True, help="the checkout whose cgcivl package is measured")
+    parser.add_argument("--method", required=True)
+    parser.add_argument("--hp", required=True, help="the resolved hyperparameters, JSON")
+    parser.add_argument("--steps", type=int, required=True, help="updates per timed chunk")
+    parser.add_argument("--reps", type=int, default=3)
+    args = parser.parse_args(argv)
+    tree = os.path.abspath(args.tree)
+    sys.path.insert(0, tree)
+    import cgcivl
+
+    if not os.path.abspath(cgcivl.__file__).startswith(tree + os.sep):
+        raise SystemExit(f"bench_probe: cgcivl imported from {cgcivl.__file__}, not from --tree {tree}")
+    print(json.dumps(probe(args.method, json.loads(args.hp), args.steps, args.reps)), flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
