@@ -8,6 +8,8 @@
     python -m cgcivl.bench --sizes paper    # sizes: smoke, default (config.yaml's), paper
     python -m cgcivl.bench --only compare --sizes default   # every agent's steps/s and op count, this
                                             # tree against --baseline (a commit; default BASELINE), side by side
+    python -m cgcivl.bench --only arrangement --sizes default   # seed-steps/s of the machine: jobs side by
+                                            # side x seeds vmapped per job x XLA threads per job
 
 Every number is measured in this run on this machine. Agent throughput is gradient steps per second of
 the compiled training chunk (sampling on device included), after compilation, on a synthetic dataset with
@@ -323,16 +325,34 @@ def checkout_of(commit: str):
         yield tree
 
 
-def probe(tree, method: str, hp: dict, steps: int) -> dict:
-    """bench_probe.py in a fresh process on `tree`'s cgcivl, one XLA thread (a 2-core profile's job)."""
-    env = {**os.environ, "XLA_FLAGS": "--xla_cpu_multi_thread_eigen=false intra_op_parallelism_threads=1",
-           "JAX_PLATFORMS": os.environ.get("JAX_PLATFORMS", "cpu")}
-    cmd = [sys.executable, str(REPO_ROOT / "cgcivl" / "bench_probe.py"), "--tree", str(tree), "--method", method,
-           "--hp", json.dumps(hp), "--steps", str(steps)]
-    proc = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=tree)
+def probe_cmd(tree, method: str, hp: dict, steps: int, seeds: int = 1, *extra) -> list[str]:
+    return [sys.executable, str(REPO_ROOT / "cgcivl" / "bench_probe.py"), "--tree", str(tree), "--method", method,
+            "--hp", json.dumps(hp), "--steps", str(steps), "--seeds", str(seeds), *extra]
+
+
+def probe_env(threads: int = 1) -> dict:
+    """One XLA thread per job (the 2-core profile's jobs, as train_threads: 1 sets), or XLA's default
+    (threads over all of the machine's cores) for `threads` > 1."""
+    flags = "--xla_cpu_multi_thread_eigen=false intra_op_parallelism_threads=1" if threads == 1 else ""
+    return {**os.environ, "XLA_FLAGS": flags, "JAX_PLATFORMS": os.environ.get("JAX_PLATFORMS", "cpu")}
+
+
+def start_probe(cmd, threads: int = 1, cwd=REPO_ROOT):
+    return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=probe_env(threads),
+                            cwd=cwd)
+
+
+def probe_result(proc, what: str) -> dict:
+    """The JSON line a started probe prints, once it ends."""
+    out, err = proc.communicate()
     if proc.returncode != 0:
-        raise RuntimeError(f"bench_probe {method} on {tree} failed:\n{proc.stderr[-3000:]}")
-    return json.loads(proc.stdout.strip().splitlines()[-1])
+        raise RuntimeError(f"bench_probe {what} failed:\n{err[-3000:]}")
+    return json.loads(out.strip().splitlines()[-1])
+
+
+def probe(tree, method: str, hp: dict, steps: int) -> dict:
+    """bench_probe.py in a fresh process on `tree`'s cgcivl, on one XLA thread."""
+    return probe_result(start_probe(probe_cmd(tree, method, hp, steps), cwd=tree), f"{method} on {tree}")
 
 
 def bench_compare(sizes, baseline: str = BASELINE, rounds: int = 2) -> list[dict]:
@@ -361,6 +381,32 @@ def bench_compare(sizes, baseline: str = BASELINE, rounds: int = 2) -> list[dict
                          "value": runs["baseline"][0]["entry_ops"], "unit": "instructions"},
                         {"name": "compare_ops_this", "method": method, "size": label,
                          "value": runs["this"][0]["entry_ops"], "unit": "instructions"}]
+    return out
+
+
+# How a 2-core machine can train a cell's seeds: (jobs side by side, seeds vmapped per job, XLA threads per job;
+# 2 = XLA's default, all cores).
+ARRANGEMENTS = [(1, 1, 1), (2, 1, 1), (1, 3, 1), (2, 3, 1), (1, 1, 2), (1, 3, 2)]
+
+
+def bench_arrangements(sizes, methods=("cgcivl", "hiql", "qrl", "gcivl")) -> list[dict]:
+    """Seed-steps/s of the whole machine for each arrangement of ARRANGEMENTS: `jobs` probes started
+    together, each timing one 10 s window after all have compiled, each training `seeds` vmapped seeds on
+    `threads` XLA threads. Throughput = sum over jobs of steps/s per seed x seeds."""
+    out = []
+    for size in sizes:
+        for method in methods:
+            hp = agent_hp(method, size)
+            for jobs, seeds, threads in ARRANGEMENTS:
+                with tempfile.TemporaryDirectory(prefix="cgcivl-barrier-") as gate:
+                    cmd = probe_cmd(REPO_ROOT, method, hp, CHUNK_STEPS[size], seeds, "--reps", "1", "--min-time",
+                                    "10", "--barrier", gate, "--parties", str(jobs))
+                    procs = [start_probe(cmd, threads) for _ in range(jobs)]
+                    results = [probe_result(p, f"{method} x{jobs} jobs") for p in procs]
+                total = sum(r["steps_per_s"] * seeds for r in results)
+                out.append({"name": "arrangement_seed_steps_per_s", "method": method,
+                            "size": f"{size_label(size, hp)}: {jobs} job(s) x {seeds} seed(s) vmapped, "
+                                    f"{threads} thread(s) each", "value": total, "unit": "seed-steps/s"})
     return out
 
 
@@ -432,7 +478,7 @@ def bench_memory() -> list[dict]:
     return out
 
 
-GROUPS = ("matmul", "iqe", "agents", "compare", "host", "cgcivl", "eval", "generation", "memory")
+GROUPS = ("matmul", "iqe", "agents", "compare", "arrangement", "host", "cgcivl", "eval", "generation", "memory")
 
 
 def render_markdown(records: list[dict]) -> str:
@@ -475,6 +521,7 @@ def main(argv=None) -> int:
     runners = {"matmul": matmul, "iqe": bench_iqe,
                "agents": lambda: bench_agents(args.sizes, peak.get("gflops") or bench_matmul()[0]["value"]),
                "compare": lambda: bench_compare(args.sizes, args.baseline),
+               "arrangement": lambda: bench_arrangements(args.sizes),
                "host": lambda: bench_host(args.sizes),
                "cgcivl": lambda: [r for size in args.sizes for r in bench_cgcivl_breakdown(size)],
                "eval": lambda: [r for size in args.sizes for r in bench_eval(size=size)],

@@ -6,8 +6,10 @@ by this tree), so both versions are timed by the same code on the same data. It 
 version has: make_agent, batch_spec, train_chunk, sampling.from_ogbench.
 
     python cgcivl/bench_probe.py --tree DIR --method cgcivl --hp '{...}' --steps 100
-prints one JSON line: steps_per_s (best of `--reps` timed chunks), entry_ops (instructions of one compiled
-update, sampling included), flops (XLA's count for one update).
+prints one JSON line: steps_per_s (per seed, best of `--reps` timed chunks), entry_ops (instructions of one
+compiled update, sampling included), flops (XLA's count for one update). `--seeds N` trains N seeds in one
+vmapped chunk; `--barrier DIR --parties K` makes K probes started together wait for each other after
+compiling, so that they time the same window (`cgcivl.bench --only arrangement`).
 """
 from __future__ import annotations
 
@@ -41,7 +43,20 @@ def entry_ops(compiled_text: str) -> int:
     return sum(1 for line in entry.splitlines()[1:] if " = " in line)
 
 
-def probe(method: str, hp: dict, steps: int, reps: int = 3, min_time: float = 2.0) -> dict:
+def barrier(directory: str | None, parties: int):
+    """Wait until `parties` probes have reached this point (a file each in `directory`), so that probes
+    started together time the same window, each after its own compilation."""
+    if directory is None:
+        return
+    open(os.path.join(directory, f"ready-{os.getpid()}"), "w").close()
+    while len([n for n in os.listdir(directory) if n.startswith("ready-")]) < parties:
+        time.sleep(0.05)
+
+
+def probe(method: str, hp: dict, steps: int, reps: int = 3, min_time: float = 2.0, seeds: int = 1,
+          barrier_dir: str | None = None, parties: int = 1) -> dict:
+    """Steps/s per seed of `seeds` seeds trained in one vmapped chunk (the best of `reps` timings of at
+    least `min_time` s each, after compilation and the barrier), and the op count of one update."""
     import jax
 
     from cgcivl import sampling
@@ -51,14 +66,21 @@ def probe(method: str, hp: dict, steps: int, reps: int = 3, min_time: float = 2.
     data = synthetic_data()
     agent = make_agent(method, hp, data.actions.shape[1])
     spec = batch_spec(agent)
-    state = agent.init(jax.random.PRNGKey(0), data.observations[:1], data.observations[:1])
+    example = data.observations[:1]
+    state = agent.init(jax.random.PRNGKey(0), example, example)
     one = jax.jit(lambda st, key: agent.update(st, sampling.sample_batch(key, data, spec))).lower(
         state, jax.random.PRNGKey(0)).compile()
     cost = one.cost_analysis()
     cost = cost[0] if isinstance(cost, (list, tuple)) else cost
-    chunk = jax.jit(functools.partial(train_chunk, agent, spec, steps))
+    chunk = functools.partial(train_chunk, agent, spec, steps)
     key = jax.random.PRNGKey(1)
+    if seeds > 1:
+        keys = jax.random.split(key, seeds)
+        state, key = jax.vmap(lambda k: agent.init(k, example, example))(keys), keys
+        chunk = jax.vmap(chunk, in_axes=(0, 0, None))
+    chunk = jax.jit(chunk)
     jax.block_until_ready(chunk(state, key, data)[2])  # compile
+    barrier(barrier_dir, parties)
     best = 0.0
     for _ in range(reps):
         n, start = 0, time.perf_counter()
@@ -66,7 +88,8 @@ def probe(method: str, hp: dict, steps: int, reps: int = 3, min_time: float = 2.
             jax.block_until_ready(chunk(state, key, data)[2])
             n += 1
         best = max(best, n * steps / (time.perf_counter() - start))
-    return {"steps_per_s": best, "entry_ops": entry_ops(one.as_text()), "flops": float(cost.get("flops", 0.0))}
+    return {"steps_per_s": best, "entry_ops": entry_ops(one.as_text()), "flops": float(cost.get("flops", 0.0)),
+            "seeds": seeds}
 
 
 def main(argv=None) -> int:
@@ -76,6 +99,10 @@ def main(argv=None) -> int:
     parser.add_argument("--hp", required=True, help="the resolved hyperparameters, JSON")
     parser.add_argument("--steps", type=int, required=True, help="updates per timed chunk")
     parser.add_argument("--reps", type=int, default=3)
+    parser.add_argument("--min-time", type=float, default=2.0, help="seconds per timing")
+    parser.add_argument("--seeds", type=int, default=1, help="seeds vmapped in one chunk")
+    parser.add_argument("--barrier", default=None, help="a directory shared by probes that time together")
+    parser.add_argument("--parties", type=int, default=1, help="how many probes share the barrier")
     args = parser.parse_args(argv)
     tree = os.path.abspath(args.tree)
     sys.path.insert(0, tree)
@@ -83,7 +110,8 @@ def main(argv=None) -> int:
 
     if not os.path.abspath(cgcivl.__file__).startswith(tree + os.sep):
         raise SystemExit(f"bench_probe: cgcivl imported from {cgcivl.__file__}, not from --tree {tree}")
-    print(json.dumps(probe(args.method, json.loads(args.hp), args.steps, args.reps)), flush=True)
+    print(json.dumps(probe(args.method, json.loads(args.hp), args.steps, args.reps, args.min_time, args.seeds,
+                           args.barrier, args.parties)), flush=True)
     return 0
 
 

@@ -91,7 +91,7 @@ def apply_on_sets(fn, sets, batched: bool = True, axis: int = -1) -> list:
     instead of one per set: at the default size a step is bound by the number of ops, not by FLOPs, and
     a matmul over all rows costs little more than one over a set's. `batched=False` calls `fn` once per
     set (the plain formulation; the tests check that both give the same losses and gradients)."""
-    if not batched or len(sets) == 1:
+    if not batched or len(sets) <= 1:
         return [fn(*args) for args in sets]
     sizes = np.cumsum([args[0].shape[0] for args in sets])[:-1]
     out = fn(*(jnp.concatenate(parts, axis=0) for parts in zip(*sets)))

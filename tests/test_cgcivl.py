@@ -10,6 +10,7 @@ from cgcivl import config as C
 from cgcivl import sampling
 from cgcivl.agents import batch_spec, make_agent
 from cgcivl.agents.cgcivl import distance_to_value, distillation_loss, penalty_phi, value_diagnostics
+from cgcivl.agents.hiql import SubgoalRepValue
 from cgcivl.agents.policies import awr_regression
 from cgcivl.analysis.pairs import analyse
 from conftest import REPO, chain_dataset, segments_dataset, small_hp, train
@@ -37,68 +38,88 @@ def test_distillation_loss_masks_the_band():
     assert float(loss) == pytest.approx((0.25 + 1.0 + 0.0 + 4.0) / 4)
 
 
-class StubRepValue:
-    """V_v(s, g) = -|g - s| * [1, 2] (twin) minus an offset: the `goal_rep` parameter, so the online phi
-    (not the target MLP) is what a target value reads."""
-    def __call__(self, rep_params, mlp_params, o, g):
-        return -jnp.abs(g - o)[:, 0] * jnp.array([[1.0], [2.0]]) - rep_params
+class StubRepValue(SubgoalRepValue):
+    """phi(s, g) = (|g - s|, goal_rep) and the twin MLP(s, z) = -z_0 (1, 2) - z_1 - mlp: V_v(s, g) =
+    -|g - s| (1, 2) minus phi's offset and the MLP's, so the test sees which parameters each value reads
+    (the real SubgoalRepValue.forward runs on top)."""
+    def __init__(self):
+        pass
+
+    def rep(self, rep_params, o, g):
+        return jnp.concatenate([jnp.abs(g - o), jnp.broadcast_to(rep_params, o.shape)], axis=-1)
+
+    def mlp_apply(self, mlp_params, o, z):
+        return -z[:, 0] * jnp.array([[1.0], [2.0]]) - z[:, 1] - mlp_params
 
 
-def stub_values(agent):
-    """Replace both value heads by known functions of (s, g) (1-d): V_v as StubRepValue and
-    V_d = -2 |g - s|, so every term of Eq. 12 and 13 can be computed by hand."""
-    agent.value_net = StubRepValue()
-    agent.v_theta_d = lambda p, o, g: -2.0 * jnp.abs(g - o)[:, 0] - p
+class NoPolicy:
+    """A flat policy that reads no values and costs nothing, so total_loss is the value losses only."""
+    value_sets = rep_sets = staticmethod(lambda batch: {})
+
+    def loss(self, params, values, batch):
+        return 0.0, {}
 
 
-ZERO = {"goal_rep": 0.0, "value": 0.0, "dist": 0.0}
+def stubbed_agent(**hp):
+    """CGCIVL (flat, so the stub policy applies) with both value heads replaced by known functions of (s, g)
+    (1-d): V_v as StubRepValue and V_d = -2 |g - s| - dist, so every term of Eq. 12 and 13 is computable by
+    hand through the agent's own total_loss."""
+    agent = make_agent("cgcivl", small_hp("cgcivl", hierarchical=False, **hp), action_dim=1)
+    agent.value_net, agent.policy = StubRepValue(), NoPolicy()
+    agent.v_theta_d_sets = lambda p, pairs: {k: -2.0 * jnp.abs(g - s)[:, 0] - p for k, (s, g) in pairs.items()}
+    return agent
+
+
+def losses(agent, batch, goal_rep=0.0, mlp=0.0, target_mlp=0.0):
+    """(total loss, info) of the stubbed agent with the given offsets."""
+    params = {"goal_rep": goal_rep, "value": mlp, "dist": 0.0}
+    loss, info = agent.total_loss(params, {"value": target_mlp}, batch, jax.random.PRNGKey(0))
+    return float(loss), {k: float(v) for k, v in info.items()}
+
+
+def hand_batch(**columns):
+    batch = {k: jnp.array(v)[:, None] for k, v in columns.items() if k not in ("rewards", "masks")}
+    batch["rewards"], batch["masks"] = jnp.array(columns["rewards"]), jnp.array(columns["masks"])
+    return batch
+
+
+TWO_ROWS = dict(observations=[0.0, 1.0], next_observations=[1.0, 2.0], value_goals=[1.0, 1.0],
+                random_goals=[3.0, 0.0], distill_goals=[2.0, 1.0], rewards=[-1.0, 0.0], masks=[1.0, 0.0])
 
 
 def test_eq12_and_eq13_on_a_hand_computed_batch():
-    hp = small_hp("cgcivl", rho=0.5, eta=0.1, penalty_phi="linear", distill_mask_low=0.0, distill_mask_high=0.0,
-                discount=0.5, expectile=0.5)
-    agent = make_agent("cgcivl", hp, action_dim=1)
-    stub_values(agent)
-    batch = {k: jnp.array(v)[:, None] for k, v in dict(observations=[0.0, 1.0], next_observations=[1.0, 2.0],
-             value_goals=[1.0, 1.0], random_goals=[3.0, 0.0], distill_goals=[2.0, 1.0]).items()}
-    batch["rewards"], batch["masks"] = jnp.array([-1.0, 0.0]), jnp.array([1.0, 0.0])
-    # theta_v (Eq. 13), offset 0 online and target: V_v(s, g) = -|g - s| * (1, 2) per member.
+    agent = stubbed_agent(rho=0.5, eta=0.1, penalty_phi="linear", distill_mask_low=0.0, distill_mask_high=0.0,
+                          discount=0.5, expectile=0.5)
+    loss, info = losses(agent, hand_batch(**TWO_ROWS))
+    # theta_v (Eq. 13), offsets 0 online and target: V_v(s, g) = -|g - s| * (1, 2) per member.
     # TD: member i: q = r + 0.5 m V_i(s', g) = (-1 + 0, 0) for both members (s' = g on row 0), v_i(s, g) =
     # (-1, 0) * (1, 2) -> diffs (0, 0) and (1, 0); expectile 0.5 weighs all by 0.5: 0 + 0.5 * 0.5 = 0.25.
     # Align: V_v(s, g') = (-3, -1) * (1, 2), V_d(s, g') = (-6, -2): (9 + 1) / 2 + (0 + 0) / 2 = 5, times rho.
-    loss, info, v_v = agent.value_loss(ZERO, 0.0, batch)
-    assert float(info["td_loss"]) == pytest.approx(0.25)
-    assert float(info["align_loss"]) == pytest.approx(0.5 * 5.0)
-    assert float(loss) == pytest.approx(0.25 + 2.5)
-    np.testing.assert_allclose(v_v["random"], [-4.5, -1.5])
+    assert info["td_loss"] == pytest.approx(0.25)
+    assert info["align_loss"] == pytest.approx(0.5 * 5.0)
+    assert info["v_random_goal"] == pytest.approx((-3 - 1 - 6 - 2) / 4)
     # theta_d (Eq. 12): target mean_i V_v(s, g_d) = (-2, 0) * 1.5 = (-3, 0), V_d = (-4, 0): errors (1, 0);
     # an empty-width band [0, 0] masks the exact pair: distill = (1 + 0) / 2 with half masked. Penalty,
     # phi linear: eta * mean V_d(s, g') = 0.1 * (-6 - 2) / 2 = -0.4.
-    d_loss, d_info, v_d, _ = agent.dist_loss(0.0, ZERO, batch)
-    assert float(d_info["distill_loss"]) == pytest.approx(0.5)
-    assert float(d_info["distill_masked"]) == pytest.approx(0.5)
-    assert float(d_info["penalty_loss"]) == pytest.approx(-0.4)
-    assert float(d_loss) == pytest.approx(0.1)
-    np.testing.assert_allclose(v_d["random"], [-6.0, -2.0])
+    assert info["distill_loss"] == pytest.approx(0.5)
+    assert info["distill_masked"] == pytest.approx(0.5)
+    assert info["penalty_loss"] == pytest.approx(-0.4)
+    assert info["vd_random_goal"] == pytest.approx(-4.0)
+    assert loss == pytest.approx(0.25 + 2.5 + 0.5 - 0.4)
 
 
 def test_td_targets_read_the_online_phi():
-    """Eq. 11's targets: the target MLP on the *online* phi. With the stub, phi's parameter is an offset on
-    every value: shifting it by 1 moves V(s', g) and V(s, g) of the target by 1 too, so the TD loss of an
-    offset online network equals that of a zero one shifted the same way (here: unchanged targets would
-    leave the online values 1 below them)."""
-    hp = small_hp("cgcivl", discount=0.5, expectile=0.5, rho=0.0)
-    agent = make_agent("cgcivl", hp, action_dim=1)
-    stub_values(agent)
-    batch = {k: jnp.array(v)[:, None] for k, v in dict(observations=[0.0], next_observations=[1.0],
-             value_goals=[3.0], random_goals=[3.0], distill_goals=[3.0]).items()}
-    batch["rewards"], batch["masks"] = jnp.array([-1.0]), jnp.array([1.0])
-    td = lambda params: float(agent.value_loss(params, 0.0, batch)[1]["td_loss"])  # noqa: E731
-    # q_i = -1 + 0.5 V_i(s'=1, g=3) - offset/2 ... computed: V_i(s', g) = -2 c_i - o, V_i(s, g) = -3 c_i - o,
-    # c = (1, 2): diffs q - v = -1 + 0.5 (-2 c - o) + 3 c + o = -1 + 2 c + o / 2.
-    for o in (0.0, 1.0):
-        expected = sum(0.5 * (-1 + 2 * c + o / 2) ** 2 for c in (1.0, 2.0))
-        assert td({**ZERO, "goal_rep": o}) == pytest.approx(expected)
+    """Eq. 11's targets: the target MLP on the *online* phi. With the stub, phi's parameter and the MLPs'
+    are offsets on every value: phi's offset o moves the online value and the targets alike, the online
+    MLP's m only the online value, the target MLP's only the targets."""
+    agent = stubbed_agent(discount=0.5, expectile=0.5, rho=0.0)
+    batch = hand_batch(observations=[0.0], next_observations=[1.0], value_goals=[3.0], random_goals=[3.0],
+                       distill_goals=[3.0], rewards=[-1.0], masks=[1.0])
+    # V_i(s'=1, g=3) = -2 c_i - o - t, V_i(s=0, g=3) = -3 c_i - o - m, c = (1, 2): q - v = -1 + 0.5 (-2 c - o - t)
+    # + 3 c + o + m = -1 + 2 c + o / 2 - t / 2 + m; expectile 0.5 weighs each by 0.5.
+    for o, m, t in [(0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)]:
+        expected = sum(0.5 * (-1 + 2 * c + o / 2 - t / 2 + m) ** 2 for c in (1.0, 2.0))
+        assert losses(agent, batch, goal_rep=o, mlp=m, target_mlp=t)[1]["td_loss"] == pytest.approx(expected)
 
 
 def test_value_diagnostics_by_goal_set():
@@ -125,16 +146,13 @@ def test_discounted_dist_value_is_bounded_and_a_quasimetric_value():
 
 
 def test_noqd_penalises_v_theta_v_directly():
-    hp = small_hp("cgcivl", eta=0.1, penalty_phi="linear", quasimetric_distillation=False, discount=0.5, expectile=0.5)
-    agent = make_agent("cgcivl", hp, action_dim=1)
-    stub_values(agent)
-    batch = {k: jnp.array(v)[:, None] for k, v in dict(observations=[0.0, 1.0], next_observations=[1.0, 2.0],
-             value_goals=[1.0, 1.0], random_goals=[3.0, 0.0]).items()}
-    batch["rewards"], batch["masks"] = jnp.array([-1.0, 0.0]), jnp.array([1.0, 0.0])
-    loss, info, _ = agent.value_loss(ZERO, 0.0, batch)
+    agent = stubbed_agent(eta=0.1, penalty_phi="linear", quasimetric_distillation=False, discount=0.5,
+                          expectile=0.5)
+    loss, info = losses(agent, hand_batch(**{k: v for k, v in TWO_ROWS.items() if k != "distill_goals"}))
     # Penalty: eta * sum_i mean_b V_i(s, g') = 0.1 * ((-3 - 1) / 2 + (-6 - 2) / 2) = -0.6
-    assert float(info["penalty_loss"]) == pytest.approx(-0.6)
-    assert float(loss) == pytest.approx(0.25 - 0.6)
+    assert info["penalty_loss"] == pytest.approx(-0.6)
+    assert "align_loss" not in info and "distill_loss" not in info
+    assert loss == pytest.approx(0.25 - 0.6)
     assert [name for name, _ in agent.extra_goals] == ["random"]
 
 
@@ -149,7 +167,8 @@ def test_eq14_15_awr_regression_hand_computed():
     v_fn = lambda o, g: -(g - o)[:, 0]  # noqa: E731
     obs, nxt, goals = jnp.array([[0.0], [0.0]]), jnp.array([[0.5], [0.1]]), jnp.array([[1.0], [1.0]])
     targets = jnp.array([[1.0], [0.0]])
-    loss, adv, log_prob = awr_regression(FixedActor, None, v_fn, obs, goals, nxt, goals, targets, 3.0)
+    loss, adv, log_prob = awr_regression(FixedActor, None, v_fn(nxt, goals), v_fn(obs, goals), obs, goals,
+                                         targets, 3.0)
     np.testing.assert_allclose(adv, [0.5, 0.1], rtol=1e-6)
     lp = np.array([-0.5, 0.0]) - 0.5 * np.log(2 * np.pi)
     expected = -np.mean(np.exp(3.0 * np.array([0.5, 0.1])) * lp)
