@@ -9,11 +9,11 @@ from cgcivl import nets, sampling
 from cgcivl.agents import batch_spec, make_agent
 from conftest import chain_dataset, small_hp
 
-CASES = [("gcbc", {}), ("gcivl", {}), ("gciql", {}), ("gciql", {"actor_loss": "awr"}), ("qrl", {}),
-         ("qrl", {"actor_loss": "awr"}), ("crl", {}), ("crl", {"actor_loss": "awr"}), ("hiql", {}), ("hiql", {"low_actor_rep_grad": True}),
-         ("cgcivl", {}), ("cgcivl", {"hierarchical": False}), ("cgcivl", {"quasimetric_distillation": False}),
-         ("cgcivl", {"policy_value": "theta_d"}), ("cgcivl", {"eta": 0.0, "distill_mask_low": None,
-                                                             "distill_mask_high": None})]
+# Every agent whose losses read a network on several sets (GCBC reads none), and every variant that
+# changes which sets are read or with which gradient.
+CASES = [("gcivl", {}), ("gciql", {}), ("qrl", {}), ("qrl", {"actor_loss": "awr"}), ("crl", {}), ("hiql", {}),
+         ("hiql", {"low_actor_rep_grad": True}), ("cgcivl", {}), ("cgcivl", {"hierarchical": False}),
+         ("cgcivl", {"quasimetric_distillation": False}), ("cgcivl", {"policy_value": "theta_d"})]
 
 
 def test_apply_on_sets_splits_what_it_concatenates():
@@ -28,15 +28,14 @@ def test_apply_on_sets_splits_what_it_concatenates():
 @pytest.mark.parametrize("method, overrides", CASES, ids=[f"{m}-{'-'.join(o) or 'default'}" for m, o in CASES])
 def test_batched_losses_and_gradients_equal_the_plain_ones(method, overrides):
     data = sampling.from_ogbench(chain_dataset(num_trajectories=8, length=12, dim=3))
-    hp = small_hp(method, batch_size=64, **overrides)
+    hp = small_hp(method, batch_size=32, value_hidden_dims=[32, 32], actor_hidden_dims=[32, 32], **overrides)
     batched, plain = make_agent(method, hp, 1, batched=True), make_agent(method, hp, 1, batched=False)
     state = batched.init(jax.random.PRNGKey(0), data.observations[:1], data.observations[:1])
-    # one update first, so that online and target networks differ
-    state, _ = jax.jit(batched.update)(state, sampling.sample_batch(jax.random.PRNGKey(3), data, batch_spec(batched)))
+    target = jax.tree_util.tree_map(lambda x: 0.9 * x + 0.01, state.target_params)  # online != target
     batch = sampling.sample_batch(jax.random.PRNGKey(1), data, batch_spec(batched))
     rng = jax.random.PRNGKey(2)
-    results = [jax.jit(jax.grad(agent.total_loss, has_aux=True))(state.params, state.target_params, batch, rng)
-               for agent in (batched, plain)]
+    # eagerly (op by op): no compilation, and nothing XLA could rewrite differently in the two
+    results = [jax.grad(agent.total_loss, has_aux=True)(state.params, target, batch, rng) for agent in (batched, plain)]
     (g_b, info_b), (g_p, info_p) = results
     assert set(info_b) == set(info_p)
     for name in info_b:
