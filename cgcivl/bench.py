@@ -226,16 +226,21 @@ def bench_cgcivl_breakdown(size: str = "paper") -> list[dict]:
     state = agent.init(jax.random.PRNGKey(0), data.observations[:1], data.observations[:1])
     batch = jax.jit(sampling.sample_batch, static_argnums=2)(jax.random.PRNGKey(1), data, batch_spec(agent))
     sg = jax.lax.stop_gradient
+
+    def gradient_of(names):
+        """The gradient of Algorithm 1's summed loss for the networks `names` only: XLA keeps just the part
+        of the step they need (each network's gradient comes from its own loss)."""
+        def part(st, b, k):
+            loss = lambda sub: agent.total_loss({**sg(st.params), **sub}, st.target_params, b, k)[0]  # noqa: E731
+            return jax.grad(loss)({n: st.params[n] for n in names})
+        return part
+
     # Everything is an argument (not a closed-over constant), so XLA cannot fold any part away.
     parts = {
         "sample_batch": lambda st, b, k: sampling.sample_batch(k, data, batch_spec(agent)),
-        "theta_v (Eq. 11+13)": lambda st, b, k: jax.grad(lambda v: agent.value_loss(
-            {**sg(st.params), **v}, st.target_params["value"], b)[0])(
-            {n: st.params[n] for n in ("goal_rep", "value")}),
-        "theta_d (Eq. 12)": lambda st, b, k: jax.grad(lambda d: agent.dist_loss(
-            d, sg(st.params), b)[0])(st.params["dist"]),
-        "policy (Eq. 14+15)": lambda st, b, k: jax.grad(lambda p: agent.actor_loss(
-            {**sg(st.params), **p}, sg(st.params), b)[0])({n: st.params[n] for n in ("high_actor", "low_actor")}),
+        "theta_v (Eq. 11+13)": gradient_of(("goal_rep", "value")),
+        "theta_d (Eq. 12)": gradient_of(("dist",)),
+        "policy (Eq. 14+15)": gradient_of(("high_actor", "low_actor")),
         "whole update": lambda st, b, k: agent.update(st, b),
     }
     key = jax.random.PRNGKey(2)
