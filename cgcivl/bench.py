@@ -9,7 +9,9 @@
     python -m cgcivl.bench --only compare --sizes default   # every agent's steps/s and op count, this
                                             # tree against --baseline (a commit; default BASELINE), side by side
     python -m cgcivl.bench --only arrangement --sizes default   # seed-steps/s of the machine: jobs side by
-                                            # side x seeds vmapped per job x XLA threads per job
+                                            # side x seeds vmapped per job x pinned to a core each or not
+    python -m cgcivl.bench --only profile --sizes default   # the 2-core default profile's seed-steps/s,
+                                            # --baseline's code as the default run trained it against now
 
 Every number is measured in this run on this machine. Agent throughput is gradient steps per second of
 the compiled training chunk (sampling on device included), after compilation, on a synthetic dataset with
@@ -335,16 +337,17 @@ def probe_cmd(tree, method: str, hp: dict, steps: int, seeds: int = 1, *extra) -
             "--hp", json.dumps(hp), "--steps", str(steps), "--seeds", str(seeds), *extra]
 
 
-def probe_env(threads: int = 1) -> dict:
-    """One XLA thread per job (the 2-core profile's jobs, as train_threads: 1 sets), or XLA's default
-    (threads over all of the machine's cores) for `threads` > 1."""
-    flags = "--xla_cpu_multi_thread_eigen=false intra_op_parallelism_threads=1" if threads == 1 else ""
-    return {**os.environ, "XLA_FLAGS": flags, "JAX_PLATFORMS": os.environ.get("JAX_PLATFORMS", "cpu")}
+def probe_env() -> dict:
+    return {**os.environ, "XLA_FLAGS": "--xla_cpu_multi_thread_eigen=false",
+            "JAX_PLATFORMS": os.environ.get("JAX_PLATFORMS", "cpu")}
 
 
-def start_probe(cmd, threads: int = 1, cwd=REPO_ROOT):
-    return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=probe_env(threads),
-                            cwd=cwd)
+def start_probe(cmd, cores: list[int] | None = None, cwd=REPO_ROOT):
+    """A probe process, pinned to `cores` (None: free to use every core, as XLA then does: it runs
+    independent ops of one program concurrently over all of them)."""
+    pin = [] if cores is None else ["--cores", *map(str, cores)]
+    return subprocess.Popen([*cmd, *pin], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env=probe_env(), cwd=cwd)
 
 
 def probe_result(proc, what: str) -> dict:
@@ -356,19 +359,20 @@ def probe_result(proc, what: str) -> dict:
 
 
 def probe(tree, method: str, hp: dict, steps: int) -> dict:
-    """bench_probe.py in a fresh process on `tree`'s cgcivl, on one XLA thread."""
-    return probe_result(start_probe(probe_cmd(tree, method, hp, steps), cwd=tree), f"{method} on {tree}")
+    """bench_probe.py in a fresh process on `tree`'s cgcivl, pinned to one core."""
+    one_core = [min(os.sched_getaffinity(0))]
+    return probe_result(start_probe(probe_cmd(tree, method, hp, steps), one_core, cwd=tree), f"{method} on {tree}")
 
 
-def bench_compare(sizes, baseline: str = BASELINE, rounds: int = 2) -> list[dict]:
-    """Steps/s and op count of every agent, this tree against `baseline`, one thread each, measured
+def bench_compare(sizes, baseline: str = BASELINE, rounds: int = 2, methods=None) -> list[dict]:
+    """Steps/s and op count of every agent, this tree against `baseline`, each pinned to one core, measured
     alternately (baseline, this, baseline, this: drifts of a shared machine hit both) and the best kept."""
     from cgcivl.agents import AGENTS
 
     out = []
     with checkout_of(baseline) as old:
         for size in sizes:
-            for method in AGENTS:
+            for method in methods or AGENTS:
                 hp = agent_hp(method, size)
                 runs = {"baseline": [], "this": []}
                 for _ in range(rounds):
@@ -389,29 +393,65 @@ def bench_compare(sizes, baseline: str = BASELINE, rounds: int = 2) -> list[dict
     return out
 
 
-# How a 2-core machine can train a cell's seeds: (jobs side by side, seeds vmapped per job, XLA threads per job;
-# 2 = XLA's default, all cores).
-ARRANGEMENTS = [(1, 1, 1), (2, 1, 1), (1, 3, 1), (2, 3, 1), (1, 1, 2), (1, 3, 2)]
+# How a 2-core machine can train a cell's seeds: (jobs side by side, seeds vmapped per job, each job pinned to
+# a core of its own or free to use every core).
+ARRANGEMENTS = [(1, 1, False), (1, 3, False), (2, 1, False), (2, 3, False), (2, 1, True), (2, 3, True)]
 
 
-def bench_arrangements(sizes, methods=("cgcivl", "hiql", "qrl", "gcivl")) -> list[dict]:
-    """Seed-steps/s of the whole machine for each arrangement of ARRANGEMENTS: `jobs` probes started
-    together, each timing one 10 s window after all have compiled, each training `seeds` vmapped seeds on
-    `threads` XLA threads. Throughput = sum over jobs of steps/s per seed x seeds."""
+def run_together(tree, method: str, hp: dict, steps: int, seeds: int, pins: list) -> float:
+    """Seed-steps/s of len(pins) probes of `tree` started together, one per entry of `pins` (a core list, or
+    None: free to use every core), each timing one 10 s window after all have compiled."""
+    with tempfile.TemporaryDirectory(prefix="cgcivl-barrier-") as gate:
+        cmd = probe_cmd(tree, method, hp, steps, seeds, "--reps", "1", "--min-time", "10", "--barrier", gate,
+                        "--parties", str(len(pins)))
+        procs = [start_probe(cmd, pin, cwd=tree) for pin in pins]
+        return sum(probe_result(p, f"{method} x{len(pins)} jobs")["steps_per_s"] * seeds for p in procs)
+
+
+def bench_arrangements(sizes, methods=None) -> list[dict]:
+    """Seed-steps/s of the whole machine for each arrangement of ARRANGEMENTS (sum over jobs of steps/s
+    per seed x seeds)."""
+    cores = sorted(os.sched_getaffinity(0))
     out = []
     for size in sizes:
-        for method in methods:
+        for method in methods or ("cgcivl", "hiql", "qrl", "gcivl"):
             hp = agent_hp(method, size)
-            for jobs, seeds, threads in ARRANGEMENTS:
-                with tempfile.TemporaryDirectory(prefix="cgcivl-barrier-") as gate:
-                    cmd = probe_cmd(REPO_ROOT, method, hp, CHUNK_STEPS[size], seeds, "--reps", "1", "--min-time",
-                                    "10", "--barrier", gate, "--parties", str(jobs))
-                    procs = [start_probe(cmd, threads) for _ in range(jobs)]
-                    results = [probe_result(p, f"{method} x{jobs} jobs") for p in procs]
-                total = sum(r["steps_per_s"] * seeds for r in results)
+            for jobs, seeds, pinned in ARRANGEMENTS:
+                if pinned and jobs > len(cores):
+                    continue
+                pins = [[cores[j]] if pinned else None for j in range(jobs)]
+                total = run_together(REPO_ROOT, method, hp, CHUNK_STEPS[size], seeds, pins)
+                where = "each pinned to a core of its own" if pinned else "each free to use every core"
                 out.append({"name": "arrangement_seed_steps_per_s", "method": method,
-                            "size": f"{size_label(size, hp)}: {jobs} job(s) x {seeds} seed(s) vmapped, "
-                                    f"{threads} thread(s) each", "value": total, "unit": "seed-steps/s"})
+                            "size": f"{size_label(size, hp)}: {jobs} job(s) x {seeds} seed(s) vmapped, {where}",
+                            "value": total, "unit": "seed-steps/s"})
+    return out
+
+
+def bench_profile(sizes, baseline: str = BASELINE, methods=None) -> list[dict]:
+    """The 2-core default profile's throughput, before and now, per agent: `baseline`'s code as the
+    default run trained it (two jobs side by side, each free to use every core) against this tree's as
+    config.yaml trains it now (two jobs, each pinned to a core of its own: run.pin_cores). Seed-steps/s of
+    the machine and the ratio; the default scale's step count is re-chosen from these ratios."""
+    from cgcivl.agents import AGENTS
+
+    cores = sorted(os.sched_getaffinity(0))
+    if len(cores) < 2:
+        raise SystemExit("bench profile: needs 2 cores (the default profile's two jobs side by side)")
+    out = []
+    with checkout_of(baseline) as old:
+        for size in sizes:
+            for method in methods or AGENTS:
+                hp = agent_hp(method, size)
+                before = run_together(old, method, hp, CHUNK_STEPS[size], 1, [None, None])
+                now = run_together(REPO_ROOT, method, hp, CHUNK_STEPS[size], 1, [[cores[0]], [cores[1]]])
+                label = f"{size_label(size, hp)}, two jobs side by side, vs {baseline}"
+                out += [{"name": "profile_seed_steps_per_s_before", "method": method, "size": label,
+                         "value": before, "unit": "seed-steps/s"},
+                        {"name": "profile_seed_steps_per_s_now", "method": method, "size": label,
+                         "value": now, "unit": "seed-steps/s"},
+                        {"name": "profile_speedup", "method": method, "size": label, "value": now / before,
+                         "unit": "x"}]
     return out
 
 
@@ -483,7 +523,7 @@ def bench_memory() -> list[dict]:
     return out
 
 
-GROUPS = ("matmul", "iqe", "agents", "compare", "arrangement", "host", "cgcivl", "eval", "generation", "memory")
+GROUPS = ("matmul", "iqe", "agents", "compare", "arrangement", "profile", "host", "cgcivl", "eval", "generation", "memory")
 
 
 def render_markdown(records: list[dict]) -> str:
@@ -504,7 +544,9 @@ def main(argv=None) -> int:
     parser.add_argument("--json", action="store_true", help="one JSON record per measurement")
     parser.add_argument("--only", choices=GROUPS, action="append")
     parser.add_argument("--sizes", nargs="+", default=list(SIZES), choices=list(SIZES))
-    parser.add_argument("--baseline", default=BASELINE, help="the commit `compare` measures against")
+    parser.add_argument("--baseline", default=BASELINE, help="the commit `compare` and `profile` measure against")
+    parser.add_argument("--methods", nargs="+", default=None,
+                        help="agents for compare, profile (default: all) and arrangement (default: 4)")
     parser.add_argument("--render", metavar="JSONL", help="print the records of a --json run as markdown tables")
     args = parser.parse_args(argv)
     if args.render:
@@ -525,8 +567,9 @@ def main(argv=None) -> int:
 
     runners = {"matmul": matmul, "iqe": bench_iqe,
                "agents": lambda: bench_agents(args.sizes, peak.get("gflops") or bench_matmul()[0]["value"]),
-               "compare": lambda: bench_compare(args.sizes, args.baseline),
-               "arrangement": lambda: bench_arrangements(args.sizes),
+               "compare": lambda: bench_compare(args.sizes, args.baseline, methods=args.methods),
+               "arrangement": lambda: bench_arrangements(args.sizes, args.methods),
+               "profile": lambda: bench_profile(args.sizes, args.baseline, args.methods),
                "host": lambda: bench_host(args.sizes),
                "cgcivl": lambda: [r for size in args.sizes for r in bench_cgcivl_breakdown(size)],
                "eval": lambda: [r for size in args.sizes for r in bench_eval(size=size)],

@@ -9,7 +9,7 @@ version has: make_agent, batch_spec, train_chunk, sampling.from_ogbench.
 prints one JSON line: steps_per_s (per seed, best of `--reps` timed chunks), entry_ops (instructions of one
 compiled update, sampling included), flops (XLA's count for one update). `--seeds N` trains N seeds in one
 vmapped chunk; `--barrier DIR --parties K` makes K probes started together wait for each other after
-compiling, so that they time the same window (`cgcivl.bench --only arrangement`).
+compiling, so that they time the same window (`cgcivl.bench --only arrangement`); `--cores` pins it.
 """
 from __future__ import annotations
 
@@ -103,7 +103,11 @@ def main(argv=None) -> int:
     parser.add_argument("--seeds", type=int, default=1, help="seeds vmapped in one chunk")
     parser.add_argument("--barrier", default=None, help="a directory shared by probes that time together")
     parser.add_argument("--parties", type=int, default=1, help="how many probes share the barrier")
+    parser.add_argument("--cores", type=int, nargs="+", default=None,
+                        help="pin the probe to these cores (before JAX starts; default: free to use every core)")
     args = parser.parse_args(argv)
+    if args.cores is not None:
+        os.sched_setaffinity(0, args.cores)
     tree = os.path.abspath(args.tree)
     sys.path.insert(0, tree)
     import cgcivl

@@ -127,12 +127,15 @@ class Scalar(nn.Module):
 # d(x, y) = a * max_i d_i + (1 - a) * mean_i d_i with a = sigmoid(learned weight).
 #
 # `interval_union_length` is exact and needs no argsort or gather. The union of a component's intervals
-# is a set of disjoint blocks, so its length is sum(block ends) - sum(block starts). Interval j's start
-# opens a block iff no other non-empty interval m covers it (a_m <= a_j < b_m, equal starts broken by
-# index); its end closes one iff no other non-empty interval covers it (a_m < b_j <= b_m, equal ends broken
-# by index). Both tests are dense [l, l] comparisons per component. The masks carry no gradient, so the
-# length is linear in the endpoints given the masks: the backward pass is two selects, where autodiff
-# through a sort (or through a sorting network's chain of min/max) costs several times the forward.
+# is a set of disjoint blocks, so its length is sum(block ends) - sum(block starts). Order the intervals by
+# start (equal starts broken by index): interval j's start opens a block iff it is non-empty and no
+# earlier-starting interval reaches past it (max of their ends <= a_j; empty intervals end where they
+# start, so they never do). Symmetrically, order by end (equal ends broken by index): its end closes a
+# block iff no later-ending interval starts before it (min of their starts >= b_j). Each test is one dense
+# [l, l] comparison and a masked max (min) per component, reduced along the last axis. The masks carry no
+# gradient, so the length is linear in the endpoints given the masks: the backward pass is two selects,
+# where autodiff through a sort (or through a sorting network's chain of min/max) costs several times
+# the forward.
 # ---------------------------------------------------------------------------------------------------
 
 
@@ -140,14 +143,15 @@ def union_endpoint_masks(starts, ends):
     """(is_block_start, is_block_end) per interval, each [..., l] bool (ends >= starts)."""
     l = starts.shape[-1]
     idx = jnp.arange(l)
-    m_first = idx[:, None] < idx[None, :]  # [m, j]: m has the lower index
+    m_first = idx[None, :] < idx[:, None]  # [j, m]: the other interval m has the lower index
+    a_j, a_m = starts[..., :, None], starts[..., None, :]
+    b_j, b_m = ends[..., :, None], ends[..., None, :]
+    starts_earlier = (a_m < a_j) | ((a_m == a_j) & m_first)
+    ends_later = (b_m > b_j) | ((b_m == b_j) & m_first)
+    reach_of_earlier = jnp.max(jnp.where(starts_earlier, b_m, -jnp.inf), axis=-1)
+    start_of_later = jnp.min(jnp.where(ends_later, a_m, jnp.inf), axis=-1)
     nonempty = ends > starts
-    other = nonempty[..., :, None] & (idx[:, None] != idx[None, :])
-    a_m, a_j = starts[..., :, None], starts[..., None, :]
-    b_m, b_j = ends[..., :, None], ends[..., None, :]
-    start_covered = other & ((a_m < a_j) | ((a_m == a_j) & m_first)) & (a_j < b_m)
-    end_covered = other & (a_m < b_j) & ((b_m > b_j) | ((b_m == b_j) & m_first))
-    return nonempty & ~start_covered.any(-2), nonempty & ~end_covered.any(-2)
+    return nonempty & (reach_of_earlier <= starts), nonempty & (start_of_later >= ends)
 
 
 def interval_union_length(starts, ends):

@@ -240,6 +240,7 @@ def train_cells(cells: list[Cell], hp: dict, dataset_path, out_dirs, config_hash
                "wall_time_s": time.perf_counter() - start, "compile_time_s": compile_time,
                "train_time_s": prog["train_time"], "eval_time_s": prog["eval_time"],
                "resumed_from_step": done_steps or None, "seeds_in_process": len(cells),
+               "cpu_affinity": sorted(os.sched_getaffinity(0)),
                "train_steps_per_s": (hp["train_steps"] - done_steps) / max(prog["train_time"], 1e-9),
                "finished": io.utc_now()}
         io.save_json(out_dir / "run.json", run)

@@ -1,8 +1,9 @@
 # The default scale: what `snakemake --cores 2 table1` runs on a 2-core CPU machine.
 # Chosen by measurement (issue 10; the arithmetic and every deviation from the paper's protocol are in
 # REPRODUCTION.md, "The default scale"): the six pointmaze datasets at OGBench's full size, 3 seeds, OGBench's
-# per-method and per-dataset hyperparameters with 1/20 of the steps, an eighth of the batch and networks a
-# quarter as wide and two layers deep. `table1` on the 2-core machine: see README ("How long it takes").
+# per-method and per-dataset hyperparameters with 3/40 of the steps (75k: re-chosen in issue 19 from the
+# measured speed-up, REPRODUCTION.md), an eighth of the batch and networks a quarter as wide and two layers
+# deep. `table1` on the 2-core machine: see README ("How long it takes").
 name: default
 methods: [gcbc, gcivl, gciql, qrl, crl, hiql, cgcivl]
 datasets:
@@ -19,15 +20,16 @@ data:
   seed: 0
 run:
   log_interval: 1000
-  eval_interval: 10000     # 5 points per learning curve
+  eval_interval: 15000     # 5 points per learning curve
   train_threads: 1
+  pin_cores: true      # each job on a core of its own (BENCHMARKS.md: 2 pinned jobs train fastest)
   progress: true
 eval:
   tasks: [1, 2, 3, 4, 5]
-  final_evals: 2          # mean of the evaluations at 80% and 100% of training (OGBench: 80/90/100%)
+  final_evals: 2          # mean of the evaluations at 80% and 100% of training (60k, 75k; OGBench: 80/90/100%)
 overrides:
   all:
-    train_steps: 50000      # paper: 1M (CGCIVL 2M/3M on three non-pointmaze datasets)
+    train_steps: 75000      # paper: 1M (CGCIVL 2M/3M on three non-pointmaze datasets); 50k before issue 19
     batch_size: 128         # paper: 1024
     value_hidden_dims: [128, 128]   # paper: [512, 512, 512]
     actor_hidden_dims: [128, 128]   # paper: [512, 512, 512]; CGCIVL's [256, 256]

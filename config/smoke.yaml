@@ -12,6 +12,7 @@ run:
   log_interval: 250
   eval_interval: 250       # two points per learning curve
   train_threads: 1
+  pin_cores: true      # each job on a core of its own (BENCHMARKS.md: 2 pinned jobs train fastest)
   progress: true
 eval:
   tasks: [1, 2, 3, 4, 5]

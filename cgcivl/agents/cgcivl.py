@@ -139,18 +139,26 @@ class CGCIVL:
         d = self.dist_net.apply({"params": dist_params}, observations, goals)
         return distance_to_value(d, self.hp["dist_value"], self.hp["discount"])
 
-    def v_theta_d_sets(self, dist_params, pairs: dict) -> dict:
+    def v_theta_d_sets(self, dist_params, pairs: dict, frozen=()) -> dict:
         """V_d on several (state, goal) sets: one encoder forward on every distinct array (the states the
-        sets share are encoded once) and one IQE head on all pairs. {name: [B]}."""
-        arrays = {}
-        for s, g in pairs.values():
-            arrays.setdefault(id(s), s)
-            arrays.setdefault(id(g), g)
-        encode = lambda x: self.dist_net.apply({"params": dist_params}, x, method=nets.GCIQEValue.encode)  # noqa: E731
-        z = dict(zip(arrays, nets.apply_on_sets(encode, [(a,) for a in arrays.values()], self.batched, axis=0)))
+        sets share are encoded once) and one IQE head on all pairs. Pairs named in `frozen` carry no
+        gradient: their latents are stop-gradient'ed, and arrays only they read are encoded in a second,
+        gradient-free forward (a backward pass over rows no loss reads would cost matmul FLOPs). {name: [B]}."""
+        sg = jax.lax.stop_gradient
+        live, dead = {}, {}
+        for name, (s, g) in pairs.items():
+            for x in (s, g):
+                (dead if name in frozen else live).setdefault(id(x), x)
+        dead = {k: x for k, x in dead.items() if k not in live}
+        z = {}
+        for arrays, params in ((live, dist_params), (dead, sg(dist_params))):
+            encode = lambda x, p=params: self.dist_net.apply({"params": p}, x, method=nets.GCIQEValue.encode)  # noqa: E731
+            z.update(zip(arrays, nets.apply_on_sets(encode, [(a,) for a in arrays.values()], self.batched, axis=0)))
+        latents = [(z[id(s)], z[id(g)]) if name not in frozen else (sg(z[id(s)]), sg(z[id(g)]))
+                   for name, (s, g) in pairs.items()]
         distance = lambda zs, zg: self.dist_net.apply({"params": dist_params}, zs, zg,  # noqa: E731
                                                       method=nets.GCIQEValue.distance)
-        d = nets.apply_on_sets(distance, [(z[id(s)], z[id(g)]) for s, g in pairs.values()], self.batched)
+        d = nets.apply_on_sets(distance, latents, self.batched)
         return {name: distance_to_value(x, self.hp["dist_value"], self.hp["discount"]) for name, x in zip(pairs, d)}
 
     def goal_values(self, params, observations, goals) -> dict:
@@ -208,7 +216,7 @@ class CGCIVL:
         if self.qd:
             v_d = self.v_theta_d_sets(params["dist"], {"distill": (obs, batch["distill_goals"]),
                                                        "random": (obs, batch["random_goals"]),
-                                                       "td": (obs, batch["value_goals"])})
+                                                       "td": (obs, batch["value_goals"])}, frozen=("td",))
             loss, info = self.theta_d_loss(frozen_v["distill"], v_d["distill"], v_d["random"])
             v_v["distill"] = frozen_v["distill"]
         v_loss, v_info = self.theta_v_loss(v, v_t, next_v_t, v_rand, v_d.get("random"), batch)

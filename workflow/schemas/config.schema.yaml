@@ -137,6 +137,13 @@ properties:
           the same numbers
         type: boolean
         default: true
+      pin_cores:
+        description: >
+          pin each training job to `train_threads` cores no other training job holds (cgcivl.cores; a job
+          finding none free runs unpinned): XLA otherwise spreads every job over all cores, and jobs side
+          by side slow each other (BENCHMARKS.md)
+        type: boolean
+        default: false
       train_threads:
         description: CPU threads per training job (XLA intra-op threads)
         type: integer

@@ -1,9 +1,15 @@
-# rule train: one cell, or all seeds of one cell with run.vmap_seeds (logic in cgcivl.train). XLA's CPU
-# threads follow the rule's `threads`.
+# rule train: one cell, or all seeds of one cell with run.vmap_seeds (logic in cgcivl.train). With
+# run.pin_cores the job first claims `threads` cores of its own (cgcivl.cores), before JAX starts.
 import os
 
-os.environ.setdefault("XLA_FLAGS", f"--xla_cpu_multi_thread_eigen={str(snakemake.threads > 1).lower()} "
-                                   f"intra_op_parallelism_threads={snakemake.threads}")
+from cgcivl.cores import claim_cores
+
+if snakemake.config["run"]["pin_cores"]:
+    claim_cores(snakemake.threads)
+
+# Eigen may split one op over threads only where the job has several; independent ops run concurrently on
+# every core the process may use either way (BENCHMARKS.md), which is what pinning limits.
+os.environ.setdefault("XLA_FLAGS", f"--xla_cpu_multi_thread_eigen={str(snakemake.threads > 1).lower()}")
 
 from pathlib import Path  # noqa: E402
 
