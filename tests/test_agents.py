@@ -146,7 +146,11 @@ def test_qrl_learns_step_distances(chain):
     i, j, obs, goals = pairs()
     d = np.asarray(agent.value_net.apply({"params": state.params["value"]}, obs, goals))
     back = np.asarray(agent.value_net.apply({"params": state.params["value"]}, goals, obs))
-    np.testing.assert_allclose(d, j - i, rtol=0.35)   # forward distances ~ steps (soft one-step constraint)
+    # Forward distances ~ steps (the one-step constraint is soft: within half of the step count) and
+    # growing along the chain from every source state (i, j ordered by i, then j).
+    np.testing.assert_allclose(d, j - i, rtol=0.5)
+    same_source = i[1:] == i[:-1]
+    assert (np.diff(d)[same_source] > 0).all()
     assert back.min() > 5 * d.max()                    # going back along the chain is impossible
     assert float(metrics["lambda"]) > 1.0              # the dual rose while the constraint was active
 

@@ -66,7 +66,7 @@ def stubbed_agent(**hp):
     hand through the agent's own total_loss."""
     agent = make_agent("cgcivl", small_hp("cgcivl", hierarchical=False, **hp), action_dim=1)
     agent.value_net, agent.policy = StubRepValue(), NoPolicy()
-    agent.v_theta_d_sets = lambda p, pairs: {k: -2.0 * jnp.abs(g - s)[:, 0] - p for k, (s, g) in pairs.items()}
+    agent.v_theta_d_sets = lambda p, pairs, frozen=(): {k: -2.0 * jnp.abs(g - s)[:, 0] - p for k, (s, g) in pairs.items()}
     return agent
 
 
