@@ -88,9 +88,11 @@ def gaussian_sample(key, mean, log_std, temperature):
 def apply_on_sets(fn, sets, batched: bool = True, axis: int = -1) -> list:
     """`[fn(*args) for args in sets]`, computed as one call: the sets' arrays concatenated along their batch
     axis (axis 0 of every argument), the output split back along the output's batch `axis`. One forward
-    instead of one per set: at the default size a step is bound by the number of ops, not by FLOPs, and
-    a matmul over all rows costs little more than one over a set's. `batched=False` calls `fn` once per
-    set (the plain formulation; the tests check that both give the same losses and gradients)."""
+    instead of one per set: fewer, larger ops (what pays where a step is bound by per-op overhead; on one
+    CPU core at the default size it is bound by matmul FLOPs instead, BENCHMARKS.md "Issue 19"). Every
+    row of a batched forward shares its backward pass, so a set whose output no loss reads belongs in a
+    gradient-free call. `batched=False` calls `fn` once per set (the plain formulation; the tests check
+    that both give the same losses and gradients)."""
     if not batched or len(sets) <= 1:
         return [fn(*args) for args in sets]
     sizes = np.cumsum([args[0].shape[0] for args in sets])[:-1]

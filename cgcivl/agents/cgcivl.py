@@ -145,11 +145,8 @@ class CGCIVL:
         gradient: their latents are stop-gradient'ed, and arrays only they read are encoded in a second,
         gradient-free forward (a backward pass over rows no loss reads would cost matmul FLOPs). {name: [B]}."""
         sg = jax.lax.stop_gradient
-        live, dead = {}, {}
-        for name, (s, g) in pairs.items():
-            for x in (s, g):
-                (dead if name in frozen else live).setdefault(id(x), x)
-        dead = {k: x for k, x in dead.items() if k not in live}
+        live = {id(x): x for name, pair in pairs.items() if name not in frozen for x in pair}
+        dead = {id(x): x for name, pair in pairs.items() if name in frozen for x in pair if id(x) not in live}
         z = {}
         for arrays, params in ((live, dist_params), (dead, sg(dist_params))):
             encode = lambda x, p=params: self.dist_net.apply({"params": p}, x, method=nets.GCIQEValue.encode)  # noqa: E731
