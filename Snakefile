@@ -48,6 +48,8 @@ rule all:
         expand(f"{FIGS}/{{fig}}.{{ext}}", fig=FIGURE_RULES, ext=["png", "pdf"]),
         f"{FIGS}/runs.csv",
         f"{FIGS}/provenance.json",
+        [f"{FIGS}/section3.md"] if C.report_cells(config) else [],
+        [f"{FIGS}/{cell.run_dir}.csv" for cell in CELLS] if config["report"]["run_rows"] else [],
 
 
 include: "workflow/rules/experts.smk"

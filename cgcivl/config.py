@@ -291,7 +291,7 @@ def _all_table_cells(cfg: dict) -> list[Cell]:
     ]
 
 
-FIGURES = ("fig1", "fig3", "fig4", "fig5", "fig6")
+FIGURES = ("fig1", "fig3", "fig4", "fig5", "fig6", "curves")  # `curves`: every method's learning curves
 
 
 def sweep_variant(prefix: str, value: float) -> str:
@@ -312,6 +312,9 @@ def figure_cells(cfg: dict, fig: str) -> list[Cell]:
     seeds = cfg["figures"].get("seeds") or cfg["seeds"]
     if fig == "fig3":
         return _restrict(cfg, [Cell(m, spec["dataset"], spec["variant"], spec["seed"]) for m in spec["methods"]])
+    if fig == "curves":
+        return _restrict(cfg, [Cell(m, d, "default", s) for m in cfg["methods"] for d in spec["datasets"]
+                               for s in seeds])
     if fig == "fig1":
         method, variants = spec["method"], [sweep_variant("alpha", a) for a in spec["alphas"]]
     elif fig == "fig4":
@@ -321,6 +324,18 @@ def figure_cells(cfg: dict, fig: str) -> list[Cell]:
     else:
         method, variants = "cgcivl", ["default", "nohf", "noqd"]
     return _restrict(cfg, [Cell(method, d, v, s) for d in spec["datasets"] for v in variants for s in seeds])
+
+
+# The methods with a goal-conditioned value for Section 3's analysis (their agents' `goal_values`; GCBC has
+# no value and CRL's contrastive critic is not one; tests/test_analysis.py checks this against the agents).
+VALUE_METHODS = ("gcivl", "gciql", "qrl", "hiql", "cgcivl")
+
+
+def report_cells(cfg: dict) -> list[Cell]:
+    """Table 1's cells whose Section 3 value analysis rule section3_report gathers: the runs of the seeds
+    analysis.report_seeds of every method with a value."""
+    seeds = set(cfg.get("analysis", {}).get("report_seeds") or [])
+    return [cell for cell in cells(cfg) if cell.seed in seeds and cell.method in VALUE_METHODS]
 
 
 def job_seeds(cfg: dict) -> list[int]:

@@ -40,14 +40,19 @@ def final_successes(evals: pd.DataFrame, final_evals: int) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=keys + ["success"])
 
 
+def run_curves(evals: pd.DataFrame) -> pd.DataFrame:
+    """One row per (run, evaluation step): success in percent, tasks weighted equally."""
+    keys = ["method", "dataset", "variant", "seed", "step"]
+    per_task = evals.groupby(keys + ["task_id"])["success"].mean()
+    return (100.0 * per_task.groupby(keys).mean()).rename("success").reset_index()
+
+
 def learning_curves(evals: pd.DataFrame) -> pd.DataFrame:
     """Success (%) at every evaluation step: per run the mean over tasks (weighted equally), then mean and
     std (ddof 0, as in Table 1) over seeds, one row per method, dataset, variant and step."""
     keys = ["method", "dataset", "variant"]
-    per_run = (evals.groupby(keys + ["seed", "step", "task_id"]).success.mean()
-               .groupby(keys + ["seed", "step"]).mean() * 100.0)
-    curves = per_run.groupby(keys + ["step"]).agg(n_seeds="size", success_mean="mean",
-                                                  success_std=lambda x: x.std(ddof=0))
+    curves = run_curves(evals).groupby(keys + ["step"]).success.agg(
+        n_seeds="size", success_mean="mean", success_std=lambda x: x.std(ddof=0))
     return curves.reset_index()
 
 

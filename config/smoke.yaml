@@ -33,3 +33,6 @@ figures:                  # the figures' sweeps, shrunk to the smoke datasets an
   fig4: {datasets: [pointmaze-medium-stitch-v0], alphas: [0.5, 1.0]}
   fig5: {datasets: [pointmaze-medium-stitch-v0], etas: [0.0, 0.1]}
   fig6: {datasets: [pointmaze-medium-navigate-v0, pointmaze-medium-stitch-v0]}
+  curves: {datasets: [pointmaze-medium-navigate-v0, pointmaze-medium-stitch-v0]}
+report:
+  run_rows: true          # one CSV per run under paper_figs/smoke/runs/ (as config/long.yaml commits them)

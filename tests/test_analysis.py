@@ -5,6 +5,9 @@ import pytest
 
 from cgcivl.analysis.pairs import choose_cell_size, ground_truth, summarise
 from cgcivl.analysis.selection import run_scores, selection_table, variant_description
+from cgcivl import config as C
+from cgcivl.agents import AGENTS
+from cgcivl.report.section3 import write_section3_report
 from conftest import segments_dataset
 
 
@@ -90,3 +93,30 @@ def test_variant_descriptions():
              "rho01": {"methods": ["cgcivl"], "overrides": {"rho": 0.1}}}
     assert variant_description("nomask_eta0", named) == "no mask; eta0"
     assert variant_description("rho01", named) == "rho=0.1"
+
+
+def test_value_methods_are_the_agents_with_a_goal_value():
+    assert set(C.VALUE_METHODS) == {m for m, agent in AGENTS.items() if hasattr(agent, "goal_values")}
+
+
+def test_section3_report_gathers_every_run_and_renders_each_class(tmp_path):
+    pairs = pd.DataFrame({"source": [0, 0, 0, 1, 1], "pair_class": ["in_trajectory", "connected", "unconnected",
+                                                                    "connected", "unconnected"],
+                          "v_true": [-1.0, -5.0, -100.0, -3.0, -100.0]})
+    paths = []
+    for run, offset in (("gcivl/d/default/0", -1.0), ("qrl/d/default/0", 2.0)):
+        frame = pairs.assign(V=pairs.v_true + offset)
+        summary = summarise(frame, ["V"], floor=-100.0, floor_margin=5.0)
+        summary.insert(0, "run", run)
+        paths.append(tmp_path / f"{run.split('/')[0]}.csv")
+        summary.to_csv(paths[-1], index=False)
+    out = write_section3_report(paths, tmp_path / "out" / "section3", "t")
+    assert set(out.run) == {"gcivl/d/default/0", "qrl/d/default/0"}
+    connected = out[(out.pair_class == "connected")].set_index("run")
+    assert connected.loc["gcivl/d/default/0", "error_mean"] == pytest.approx(-1.0)
+    assert connected.loc["qrl/d/default/0", "error_mean"] == pytest.approx(2.0)
+    md = (tmp_path / "out" / "section3.md").read_text()
+    assert md.count("| gcivl/d/default/0 |") == 4  # three pair classes and the ranking row
+    assert (tmp_path / "out" / "section3.csv").exists()
+    with pytest.raises(ValueError, match="no runs"):
+        write_section3_report([], tmp_path / "none", "t")

@@ -13,7 +13,7 @@ def smoke():
     return yaml.safe_load((REPO / "config" / "smoke.yaml").read_text())
 
 
-@pytest.mark.parametrize("name", ["config.yaml", "smoke.yaml", "paper.yaml"])
+@pytest.mark.parametrize("name", ["config.yaml", "smoke.yaml", "paper.yaml", "long.yaml"])
 def test_every_config_file_is_valid(name):
     cfg = C.load(REPO / "config" / name)
     assert C.cells(cfg)
@@ -132,6 +132,30 @@ def test_paper_scale_plans_every_cell_with_the_papers_steps():
         assert n == longer.get(key, 1_000_000), key
     fig_cells = set(C.all_cells(cfg)) - set(cells)
     assert {c.variant for c in fig_cells} >= {"alpha0.1", "eta0", "eta1", "nohf", "noqd"}
+
+
+def test_long_scale_is_the_papers_steps_on_the_large_stitch_row():
+    cfg = C.load("config/long.yaml")
+    cells = C.cells(cfg)
+    assert {(c.method, c.seed) for c in cells} == {(m, s) for m in ("cgcivl", "gcivl", "hiql", "qrl") for s in (0, 1, 2)}
+    assert {c.dataset for c in cells} == {"pointmaze-large-stitch-v0"}
+    default = C.load("config/config.yaml")
+    for cell in cells:
+        hp, short = C.resolve(cfg, cell), C.resolve(default, cell)
+        assert hp["train_steps"] == 1_000_000 and hp["eval_interval"] == 100_000 and hp["eval_episodes"] == 20
+        assert hp["final_evals"] == 3  # 800k, 900k, 1M
+        same = {k for k in hp if k not in ("train_steps", "eval_interval", "eval_episodes", "final_evals")}
+        assert {k: hp[k] for k in same} == {k: short[k] for k in same}  # the default scale's sizes otherwise
+    assert C.figure_cells(cfg, "curves") == cells and C.all_cells(cfg) == cells
+    assert C.report_cells(cfg) == [c for c in cells if c.seed == 0]
+
+
+def test_report_cells_skip_methods_without_a_value():
+    cfg = smoke()
+    assert C.report_cells(cfg) == []
+    cfg["analysis"] = {"report_seeds": [1]}
+    picked = C.report_cells(cfg)
+    assert picked and {c.seed for c in picked} == {1} and not {"gcbc", "crl"} & {c.method for c in picked}
 
 
 @pytest.mark.parametrize("variant, said", [

@@ -5,6 +5,7 @@ import pytest
 
 from cgcivl import io
 from cgcivl.report import figures
+from cgcivl.results import run_curves
 from test_table1 import synthetic_run
 
 
@@ -12,7 +13,7 @@ def test_learning_curves_weigh_tasks_equally():
     evals = pd.DataFrame({"method": "gcivl", "dataset": "d", "variant": "default", "seed": 0, "step": 10,
                           "task_id": [1, 1, 1, 1, 2], "episode": [0, 1, 2, 3, 0],
                           "success": [1.0, 0.0, 0.0, 0.0, 1.0], "episode_length": 5})
-    curves = figures.learning_curves(evals)
+    curves = run_curves(evals)
     assert curves["success"].tolist() == [pytest.approx(100 * (0.25 + 1.0) / 2)]
 
 
@@ -50,6 +51,17 @@ def test_curve_figures_render(tmp_path, fig, method, variants, spec):
     out = getattr(figures, fig)(*args, out_prefix=tmp_path / fig, scale="test")
     assert [p.suffix for p in out] == [".png", ".pdf"]
     assert all(p.stat().st_size > 5000 for p in out)
+
+
+def test_curves_plot_every_method_and_write_what_they_plot(tmp_path):
+    paths = [p for method in ("gcivl", "cgcivl") for p in _sweep(tmp_path / "runs", method, ["default"], DATASETS)]
+    out = figures.curves(paths, {"datasets": DATASETS}, tmp_path / "curves", "test")
+    assert [p.suffix for p in out] == [".png", ".pdf", ".csv"]
+    plotted = pd.read_csv(out[-1])
+    assert len(plotted) == 2 * 2 * 2 * 2  # methods x datasets x seeds x steps
+    # _sweep's seed 1 succeeds at 0.1, so 5% at step 100 and 10% at step 200
+    seed1 = plotted[(plotted.method == "gcivl") & (plotted.seed == 1) & (plotted.dataset == DATASETS[0])]
+    assert seed1.success.tolist() == [pytest.approx(5.0), pytest.approx(10.0)]
 
 
 def test_figure_refuses_missing_datasets(tmp_path):

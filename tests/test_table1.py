@@ -5,7 +5,7 @@ import pandas as pd
 import pytest
 
 from cgcivl import io
-from cgcivl.report.provenance import write_provenance
+from cgcivl.report.provenance import write_provenance, write_run_rows
 from cgcivl.report.table1 import write_table1
 from cgcivl.results import final_success, learning_curves, load_evals
 
@@ -151,6 +151,17 @@ def test_runs_csv_and_provenance_come_from_the_runs(tmp_path):
     assert record["git_commits"] == ["abc", "def"] and record["versions"] == [{"jax": "0.0"}]
     assert record["compute_s"]["wall_time_s"] == pytest.approx(12.0)
     assert record["first_run_finished"] < record["last_run_finished"]
+
+
+def test_one_runs_rows_carry_its_curve_and_final_success(tmp_path):
+    path = with_run_record(synthetic_run(tmp_path, "qrl", "pointmaze-large-stitch-v0", 2,
+                                         {10: [0] * 5, 20: [1, 0, 0, 0, 0], 30: [1, 1, 1, 0, 0]}), "abc", 5.0)
+    rows = write_run_rows(path, final_evals=2, out=tmp_path / "out" / "qrl-seed2.csv")
+    assert rows.equals(pd.read_csv(tmp_path / "out" / "qrl-seed2.csv"))
+    assert rows["step"].tolist() == [10, 20, 30]
+    assert rows["success_at_step"].tolist() == pytest.approx([0.0, 20.0, 60.0])
+    assert rows["success"].tolist() == pytest.approx([40.0] * 3)  # the mean of the last two evaluations
+    assert set(rows["git_commit"]) == {"abc"} and set(rows["seed"]) == {2} and set(rows["config_hash"]) == {"h"}
 
 
 def test_provenance_refuses_an_unfinished_run(tmp_path):

@@ -49,6 +49,14 @@ def test_dry_run_with_every_config(workdir, configfile):
         assert re.search(r"^train\s+42$", one_seed, re.M)  # 7 methods x 6 pointmaze datasets x 1 seed
 
 
+def test_long_scale_plans_its_row_curves_value_analysis_and_per_run_rows(workdir):
+    out = snakemake(workdir, "-n", "--cores", "2", "all", "--configfile", "config/long.yaml").stdout
+    for job, count in (("train", 12), ("run_rows", 12), ("curves", 1), ("value_analysis", 4),
+                       ("section3_report", 1), ("table1", 1)):
+        assert re.search(rf"^{job}\s+{count}$", out, re.M), job
+    assert "paper_figs/long/runs/cgcivl/pointmaze-large-stitch-v0/default/seed2.csv" in out
+
+
 def test_bad_config_stops_before_any_job(workdir):
     bad = yaml.safe_load((REPO / "config" / "smoke.yaml").read_text())
     bad["seeds"] = []
@@ -64,9 +72,14 @@ def test_bad_config_stops_before_any_job(workdir):
 def test_smoke_workflow_end_to_end(workdir):
     snakemake(workdir, "--cores", "2", "--configfile", "config/smoke.yaml", "--", "all")
     figs = workdir / "paper_figs" / "smoke"
-    for fig in ("fig1", "fig3", "fig4", "fig5", "fig6"):
+    for fig in ("fig1", "fig3", "fig4", "fig5", "fig6", "curves"):
         for ext in ("png", "pdf"):
             assert (figs / f"{fig}.{ext}").stat().st_size > 10_000, f"{fig}.{ext}"
+    curves = pd.read_csv(figs / "curves.csv")
+    assert set(curves.method) == {"gcbc", "gcivl", "gciql", "qrl", "crl", "hiql", "cgcivl"}
+    assert set(curves.step) == {250, 500} and set(curves.variant) == {"default"}
+    one_run = pd.read_csv(figs / "runs" / "qrl" / "pointmaze-medium-stitch-v0" / "default" / "seed1.csv")
+    assert one_run.step.tolist() == [250, 500] and one_run.success.nunique() == 1
     iqm = pd.read_csv(figs / "table1_iqm.csv")
     assert (iqm.n_runs == 4).all() and iqm.iqm.between(0, 100).all()
     table = pd.read_csv(figs / "table1.csv")
@@ -153,6 +166,7 @@ def test_kill_9_of_the_workflow_then_rerun_resumes_and_matches(workdir):
     base.update(methods=["gcivl"], datasets=["pointmaze-medium-navigate-v0"], seeds=[0], variants=["default"])
     base.pop("figures")
     base["overrides"]["all"]["train_steps"] = 4000
+    base["run"].update(eval_interval=1000, log_interval=250)  # a checkpoint per evaluation: every 1000 steps
     for name in ("killed", "reference"):
         (workdir / f"{name}.yaml").write_text(yaml.safe_dump({**base, "name": name}))
     run = Path("runs/gcivl/pointmaze-medium-navigate-v0/default/seed0")
@@ -171,7 +185,7 @@ def test_kill_9_of_the_workflow_then_rerun_resumes_and_matches(workdir):
     snakemake(workdir, "--cores", "2", "--configfile", "killed.yaml", "--", "table1")
     snakemake(workdir, "--cores", "2", "--configfile", "reference.yaml", "--", "table1")
     killed, reference = workdir / "results" / "killed" / run, workdir / "results" / "reference" / run
-    assert json.loads((killed / "run.json").read_text())["resumed_from_step"] >= 250  # a checkpoint per eval
+    assert json.loads((killed / "run.json").read_text())["resumed_from_step"] >= 1000  # a checkpoint per eval
     for name in ("eval.parquet", "train.parquet", "params.msgpack"):
         assert (killed / name).read_bytes() == (reference / name).read_bytes(), name
 

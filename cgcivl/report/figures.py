@@ -1,4 +1,5 @@
-"""Figures 1, 3, 4, 5 and 6 of the paper, rendered only from Parquet that runs wrote.
+"""Figures 1, 3, 4, 5 and 6 of the paper, and every method's learning curves (`curves`), rendered only from
+Parquet that runs wrote.
 
 Learning curves are per-run success (%) at every evaluation (tasks weighted equally), drawn as the mean
 over seeds with a shaded 95% bootstrap interval over seeds (seaborn, fixed bootstrap seed). Fig. 1 plots
@@ -17,19 +18,12 @@ import pandas as pd  # noqa: E402
 import seaborn as sns  # noqa: E402
 
 from cgcivl import io  # noqa: E402
-from cgcivl.results import final_successes, load_evals  # noqa: E402
+from cgcivl.results import final_successes, load_evals, run_curves  # noqa: E402
 
 INTERVAL = dict(errorbar=("ci", 95), n_boot=1000, seed=0)
 ABLATION_STYLE = {  # Fig. 6's colours as in the paper: full (blue), w/o HF (green), w/o QD (red)
     "default": ("CGCIVL", "tab:blue"), "nohf": ("CGCIVL (w/o HF)", "tab:green"),
     "noqd": ("CGCIVL (w/o QD)", "tab:red")}
-
-
-def learning_curves(evals: pd.DataFrame) -> pd.DataFrame:
-    """One row per (run, evaluation step): success in percent, tasks weighted equally."""
-    keys = ["method", "dataset", "variant", "seed", "step"]
-    per_task = evals.groupby(keys + ["task_id"])["success"].mean()
-    return (100.0 * per_task.groupby(keys).mean()).rename("success").reset_index()
 
 
 def variant_value(variant: str, prefix: str) -> float:
@@ -90,7 +84,7 @@ def fig1(eval_paths, spec: dict, final_evals: int, out_prefix, scale: str) -> li
 
 def curves_figure(eval_paths, datasets, hue_of, title: str, out_prefix, palette=None, labels=None) -> list[Path]:
     """Learning curves, a panel per dataset; `hue_of(variant)` names each run's curve."""
-    curves = learning_curves(load_evals(eval_paths))
+    curves = run_curves(load_evals(eval_paths))
     _check_runs(curves, datasets, title)
     curves["curve"] = [hue_of(v) for v in curves["variant"]]
     order = list(dict.fromkeys(labels or sorted(curves["curve"].unique(), key=_natural)))
@@ -127,6 +121,33 @@ def fig6(eval_paths, spec, out_prefix, scale: str) -> list[Path]:
     palette = {label: colour for label, colour in ABLATION_STYLE.values()}
     return curves_figure(eval_paths, spec["datasets"], lambda v: ABLATION_STYLE[v][0],
                          f"Fig. 6: ablations of CGCIVL ({scale} scale)", out_prefix, palette, labels)
+
+
+def curves(eval_paths, spec, out_prefix, scale: str) -> list[Path]:
+    """Success vs gradient steps of every method, a panel per dataset: the mean over seeds (bold, with each
+    evaluation marked) and each seed (thin, same colour), so a mean is never read without its spread; the
+    plotted numbers are written beside the figure as `<out_prefix>.csv` (one row per run and step)."""
+    runs = run_curves(load_evals(eval_paths))
+    _check_runs(runs, spec["datasets"], "curves")
+    methods = list(dict.fromkeys(runs["method"]))
+    palette = dict(zip(methods, sns.color_palette("tab10", len(methods))))
+    sns.set_theme(style="whitegrid")
+    fig, axes = _panels(len(spec["datasets"]), width=5.5, height=4.0)
+    for ax, dataset in zip(axes, spec["datasets"]):
+        panel = runs[runs.dataset == dataset]
+        for method in methods:
+            of_method = panel[panel.method == method]
+            for _, seed_run in of_method.groupby("seed"):
+                ax.plot(seed_run.step, seed_run.success, color=palette[method], lw=0.8, alpha=0.45)
+            mean = of_method.groupby("step").success.mean()
+            ax.plot(mean.index, mean.values, color=palette[method], lw=2.2, marker="o", ms=3.5,
+                    label=f"{method.upper()} ({of_method.seed.nunique()} seeds)")
+        ax.set(title=short_name(dataset), xlabel="gradient steps", ylabel="success rate (%)", ylim=(-2, 102))
+        ax.legend(title=None, fontsize="small")
+    fig.suptitle(f"Success vs gradient steps ({scale} scale; bold: mean over seeds, thin: each seed)")
+    with io.atomic_path(Path(f"{out_prefix}.csv")) as tmp:
+        runs.sort_values(["dataset", "method", "seed", "step"]).to_csv(tmp, index=False, float_format="%.4f")
+    return save_figure(fig, out_prefix) + [Path(f"{out_prefix}.csv")]
 
 
 def fig3(value_map_paths, out_prefix, scale: str) -> list[Path]:

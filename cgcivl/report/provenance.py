@@ -2,6 +2,9 @@
 
     runs.csv         method, dataset, variant, seed, success (%, the final evaluations' mean), the run's
                      steps, timings (s) and git commit: every number of the tables and figures, per run
+    runs/<method>/<dataset>/<variant>/seed<k>.csv
+                     one run's success (%) at every evaluation step, each row with the run's final success,
+                     steps, timings, commit and config hash: small, so committed as each long run finishes
     provenance.json  the config, the commits, package versions and machines the runs recorded, and their
                      summed compute time
 
@@ -16,7 +19,7 @@ from pathlib import Path
 import pandas as pd
 
 from cgcivl import io
-from cgcivl.results import final_successes, load_evals
+from cgcivl.results import final_successes, load_evals, run_curves
 
 TIMINGS = ("wall_time_s", "compile_time_s", "train_time_s", "eval_time_s")
 KEYS = ["method", "dataset", "variant", "seed"]
@@ -42,6 +45,16 @@ def runs_frame(eval_paths, records: list[dict], final_evals: int) -> pd.DataFram
     meta = pd.DataFrame(rows, columns=KEYS + ["train_steps", *TIMINGS, "git_commit", "config_hash"])
     frame = success.merge(meta, on=KEYS, how="outer", validate="one_to_one")
     return frame.sort_values(KEYS).reset_index(drop=True)
+
+
+def write_run_rows(eval_path, final_evals: int, out) -> pd.DataFrame:
+    """One finished run's tidy rows (its curve, with runs_frame's columns on every row), written atomically."""
+    summary = runs_frame([eval_path], [run_record(eval_path)], final_evals)
+    curve = run_curves(load_evals([eval_path])).rename(columns={"success": "success_at_step"})
+    rows = curve.merge(summary, on=KEYS, how="left", validate="many_to_one")
+    with io.atomic_path(Path(out)) as tmp:
+        rows.to_csv(tmp, index=False, float_format="%.4f")
+    return rows
 
 
 def provenance(records: list[dict], config: dict) -> dict:

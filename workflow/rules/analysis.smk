@@ -64,3 +64,23 @@ rule selection:
         gpu=0,
     script:
         "../scripts/selection.py"
+
+
+rule section3_report:
+    # Section 3's value analysis of the Table 1 runs of analysis.report_seeds, as one table.
+    input:
+        summaries=[analysis_path(cell) for cell in C.report_cells(config)],
+    output:
+        csv=f"{FIGS}/section3.csv",
+        md=f"{FIGS}/section3.md",
+    params:
+        title=f"Section 3 value analysis ({NAME} scale)",
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
+        gpu=0,
+    run:
+        from cgcivl.report.section3 import write_section3_report
+
+        write_section3_report(input.summaries, Path(output.csv).with_suffix(""), params.title)

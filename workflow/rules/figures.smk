@@ -33,6 +33,25 @@ for _fig in ("fig1", "fig4", "fig5", "fig6"):
             "../scripts/figure.py"
 
 
+rule curves:
+    # Every method's success vs gradient steps (config figures.curves), and the plotted numbers as CSV.
+    input:
+        evals=figure_evals("curves"),
+    output:
+        multiext(f"{FIGS}/curves", ".png", ".pdf", ".csv"),
+    params:
+        fig="curves",
+        spec=lambda w: C.figure_spec(config, "curves"),
+        scale=NAME,
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
+        gpu=0,
+    script:
+        "../scripts/figure.py"
+
+
 rule value_map:
     input:
         run=f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/run.json",

@@ -42,3 +42,25 @@ rule provenance:
         gpu=0,
     script:
         "../scripts/provenance.py"
+
+
+rule run_rows:
+    # One finished run's tidy rows (its curve, final success, timings, commit, config hash): small enough to
+    # commit as each run of a long config finishes (config report.run_rows), before the whole table exists.
+    input:
+        eval=f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/eval.parquet",
+        run=f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/run.json",
+    output:
+        f"{FIGS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}.csv",
+    params:
+        final_evals=config["eval"]["final_evals"],
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+        gpu=0,
+    run:
+        from cgcivl.report.provenance import write_run_rows
+
+        write_run_rows(input.eval, params.final_evals, output[0])
+

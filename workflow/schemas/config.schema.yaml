@@ -262,6 +262,28 @@ properties:
         required: [datasets]
         properties:
           datasets: {$ref: "#/$defs/datasets"}
+      curves:
+        description: >
+          success vs gradient steps of every method of the config (default variant), the mean over seeds
+          and each seed, a panel per dataset (rule curves)
+        type: object
+        additionalProperties: false
+        required: [datasets]
+        properties:
+          datasets: {$ref: "#/$defs/datasets"}
+  report:
+    description: what rule all renders beyond Table 1, the figures and runs.csv
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      run_rows:
+        description: >
+          one tidy CSV per finished Table 1 run, paper_figs/<name>/runs/<method>/<dataset>/<variant>/seed<k>.csv
+          (rule run_rows: its curve, final success, timings, commit and config hash), written as each run
+          finishes, so long runs can be committed one by one
+        type: boolean
+        default: false
   analysis:
     description: "Section 3 value analysis (rules pair_truth, value_analysis): how many pairs, drawn how"
     type: object
@@ -276,6 +298,14 @@ properties:
         type: number
         minimum: 0
         default: 5.0
+      report_seeds:
+        description: >
+          seeds whose Table 1 runs rule section3_report gathers into paper_figs/<name>/section3.{csv,md}
+          (the value error per pair class of each method's run; empty: no report)
+        type: array
+        uniqueItems: true
+        items: {type: integer, minimum: 0}
+        default: []
   selection:
     description: >
       the criterion of rule selection (cgcivl.analysis.selection): candidates pass when at most

@@ -1,4 +1,4 @@
-# rules fig1, fig3, fig4, fig5, fig6: render one figure from Parquet (logic in cgcivl.report.figures).
+# rules fig1, fig3, fig4, fig5, fig6, curves: render one figure from Parquet (logic in cgcivl.report.figures).
 from pathlib import Path
 
 from cgcivl.report import figures

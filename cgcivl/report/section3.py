@@ -1,0 +1,44 @@
+"""Section 3's value analysis of several runs as one table: `section3.csv` (every row of each run's
+summary, `cgcivl.analysis.pairs.summarise`) and `section3.md` (per run, value and pair class: the mean
+value against the truth, the mean error and |error|, and the share below the discount floor; then how
+well each value ranks connected goals above unconnected ones)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pandas as pd
+
+from cgcivl import io
+
+CLASS_COLUMNS = {"pairs": "pairs", "v_mean": "V mean", "v_true_mean": "V* mean", "error_mean": "error",
+                 "abs_error_mean": "|error|", "below_floor_fraction": "below floor"}
+RANK_COLUMNS = {"sources_compared": "sources", "all_unconnected_below_connected": "all unconnected below",
+                "pairwise_order_correct": "pairs ordered"}
+
+
+def _markdown(frame: pd.DataFrame, columns: dict) -> str:
+    shown = frame[["run", "value", *columns]].rename(columns=columns)
+    header = "| " + " | ".join(shown.columns) + " |\n|" + "---|" * len(shown.columns) + "\n"
+    fmt = lambda v: f"{v:.3g}" if isinstance(v, float) else str(v)  # noqa: E731
+    return header + "".join("| " + " | ".join(fmt(v) for v in row) + " |\n" for row in shown.itertuples(index=False))
+
+
+def write_section3_report(summary_paths, out_prefix, title: str) -> pd.DataFrame:
+    """`<out_prefix>.csv` and `.md` from the runs' section3.csv files, each written atomically."""
+    if not summary_paths:
+        raise ValueError("section3 report: no runs to report (analysis.report_seeds selects none)")
+    frame = pd.concat([pd.read_csv(p) for p in summary_paths], ignore_index=True)
+    classes = frame[frame.pair_class != "ranking"].rename(columns={"pair_class": "class"})
+    ranks = frame[frame.pair_class == "ranking"]
+    md = (f"# {title}\n\nValues of each run at its last step on the dataset's Section 3 pairs (V*: the truth "
+          f"from the pairs' shortest paths; error = V - V*; below floor: the share more than the analysis's "
+          f"margin below -1/(1-gamma)).\n\n"
+          + _markdown(classes, {"class": "class", **CLASS_COLUMNS})
+          + "\n\nRanking: per source, are all unconnected goals valued below all connected ones, and the share of "
+            "(connected, unconnected) goal pairs ordered correctly.\n\n" + _markdown(ranks, RANK_COLUMNS))
+    out_prefix = Path(out_prefix)
+    with io.atomic_path(out_prefix.with_suffix(".csv")) as tmp:
+        frame.to_csv(tmp, index=False, float_format="%.5g")
+    with io.atomic_path(out_prefix.with_suffix(".md")) as tmp:
+        Path(tmp).write_text(md)
+    return frame
