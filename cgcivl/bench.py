@@ -495,7 +495,7 @@ raw = {"observations": rng.standard_normal((n, ob_dim), dtype=np.float32), "acti
        "terminals": np.zeros(n, np.float32)}
 raw["terminals"][1000::1001] = 1.0
 raw["terminals"][-1] = 1.0
-raw["next_observations"] = raw["observations"]
+raw["next_observations"] = np.roll(raw["observations"], -1, axis=0)  # a buffer of its own, as OGBench loads it
 data = sampling.from_ogbench(raw)
 del raw
 if kind == "train":

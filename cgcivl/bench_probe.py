@@ -22,17 +22,21 @@ import time
 
 
 def synthetic_data(num_traj: int = 1000, length: int = 1000, ob_dim: int = 2, act_dim: int = 2):
-    """Pointmaze's shapes: 1000 trajectories of 1000 steps, obs dim 2, action dim 2 (random values)."""
+    """Pointmaze's shapes: 1000 trajectories of 1000 steps, obs dim 2, action dim 2 (random values), each
+    next observation its successor's. (Not the observations themselves: with `next_observations` the same
+    array, XLA finds a network's forward on (s', g) equal to the one on (s, g) and computes it once, so a
+    version that evaluates the two sets separately would be timed with less work than real data needs.)"""
     import numpy as np
 
     from cgcivl import sampling
 
     rng = np.random.default_rng(0)
-    obs = rng.normal(size=(num_traj * length, ob_dim)).astype(np.float32)
+    walk = rng.normal(size=(num_traj, length + 1, ob_dim)).astype(np.float32)
     terminals = np.zeros(num_traj * length, np.float32)
     terminals[length - 1::length] = 1.0
-    return sampling.from_ogbench({"observations": obs, "next_observations": obs,
-                                  "actions": rng.uniform(-1, 1, (len(obs), act_dim)).astype(np.float32),
+    return sampling.from_ogbench({"observations": walk[:, :-1].reshape(-1, ob_dim),
+                                  "next_observations": walk[:, 1:].reshape(-1, ob_dim),
+                                  "actions": rng.uniform(-1, 1, (num_traj * length, act_dim)).astype(np.float32),
                                   "terminals": terminals})
 
 
