@@ -1,6 +1,6 @@
 # cgcivl: dataset generation -> training per cell -> evaluation -> Parquet -> Table 1.
 #   snakemake --cores 2 table1                                   (default scale, config/config.yaml)
-#   snakemake --cores 2 --configfile config/smoke.yaml table1    (CI scale, minutes)
+#   snakemake --cores 2 table1 --configfile config/smoke.yaml    (CI scale, minutes)
 import sys
 from pathlib import Path
 
@@ -32,6 +32,12 @@ FIGS = f"paper_figs/{NAME}"
 CELLS = C.cells(config)
 FIGURE_RULES = [f for f in C.FIGURES if f in config.get("figures", {})]
 
+# `snakemake --report paper_figs/<name>/report.html --configfile ...` after a run: one self-contained page
+# of the items marked report(...) in the rules, with captions from workflow/report/.
+
+
+report: "workflow/report/workflow.rst"
+
 
 wildcard_constraints:
     dataset="|".join(d.replace(".", r"\.") for d in C.dataset_protocols()),
@@ -45,6 +51,7 @@ wildcard_constraints:
 rule all:
     input:
         expand(f"{FIGS}/table1.{{ext}}", ext=["md", "csv", "tex"]),
+        expand(f"{FIGS}/performance_profile.{{ext}}", ext=["png", "pdf", "csv"]),
         expand(f"{FIGS}/{{fig}}.{{ext}}", fig=FIGURE_RULES, ext=["png", "pdf"]),
         f"{FIGS}/runs.csv",
         f"{FIGS}/provenance.json",
@@ -52,6 +59,13 @@ rule all:
         [f"{FIGS}/{cell.run_dir}.csv" for cell in CELLS] if config["report"]["run_rows"] else [],
 
 
+# `snakemake --lint` reports two kinds of item, each left on purpose (tests/test_workflow.py fails on any other):
+# - "No log directive defined": jobs print their progress and errors to the terminal, where a user running
+#   a cell watches them (under SLURM the executor keeps each job's output in .snakemake/slurm_logs/), and
+#   every result records its own provenance (run.json, dataset sidecars, Parquet metadata).
+# - "Specify a conda environment or container for each rule": one locked virtual environment
+#   (environment.lock, every package pinned) serves every rule, so per-rule environments would only repeat it.
+include: "workflow/rules/common.smk"
 include: "workflow/rules/experts.smk"
 include: "workflow/rules/datasets.smk"
 include: "workflow/rules/train.smk"

@@ -158,7 +158,7 @@ def check_semantics(cfg: dict) -> None:
                 raise ConfigError(
                     f"overrides.{method}.{key}: not a hyperparameter of {method}; allowed: {allowed}"
                 )
-    for kind in needed_experts(cfg):
+    for kind in sorted(set(needed_experts(cfg)) | set(cfg.get("experts", {}))):  # needed or configured
         from cgcivl.data import sac
 
         try:
@@ -350,6 +350,31 @@ def all_cells(cfg: dict) -> list[Cell]:
         if fig in cfg.get("figures", {}):
             out.update(dict.fromkeys(figure_cells(cfg, fig)))
     return list(out)
+
+
+def _span(values, fmt="{:,}") -> str:
+    values = sorted(set(values))
+    return fmt.format(values[0]) if len(values) == 1 else f"{fmt.format(values[0])}-{fmt.format(values[-1])}"
+
+
+def describe(cfg: dict, cells_: list[Cell]) -> str:
+    """What a set of runs is, in one line for a report caption: the scale, how many methods, datasets and
+    seeds, the gradient steps and evaluation episodes (their range where cells differ), and a run's number."""
+    if not cells_:
+        return f"{cfg['name']} scale: no runs"
+    hps = [resolve(cfg, cell) for cell in cells_]
+    def count(attr: str, what: str) -> str:
+        n = len({getattr(c, attr) for c in cells_})
+        return f"{n} {what}{'s' if n != 1 else ''}"
+
+    seeds = sorted({c.seed for c in cells_})
+    return (f"{cfg['name']} scale: {count('method', 'method')}, {count('dataset', 'dataset')}, "
+            f"{count('variant', 'variant')}, seed{'s' if len(seeds) != 1 else ''} {', '.join(map(str, seeds))} "
+            f"({len(cells_)} run{'s' if len(cells_) != 1 else ''}); "
+            f"{_span(hp['train_steps'] for hp in hps)} gradient steps, batch {_span(hp['batch_size'] for hp in hps)}, "
+            f"{_span(hp['eval_episodes'] for hp in hps)} episodes per task on tasks "
+            f"{', '.join(map(str, cfg['eval']['tasks']))}; a run's number is the mean of its last "
+            f"{cfg['eval']['final_evals']} evaluation{'s' if cfg['eval']['final_evals'] != 1 else ''}")
 
 
 def resolve(cfg: dict, cell: Cell) -> dict:

@@ -128,3 +128,16 @@ def provenance() -> dict:
 
 def utc_now() -> str:
     return datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
+
+
+def markdown_table(header, rows) -> list[str]:
+    """A GitHub-flavoured Markdown table as lines: the header, the rule, then one line per row (cells
+    rendered with str); the one table writer every report uses."""
+    header = [str(h) for h in header]
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    for row in rows:
+        cells = [str(c) for c in row]
+        if len(cells) != len(header):
+            raise ValueError(f"markdown table row has {len(cells)} cells, the header {len(header)}: {cells}")
+        lines.append("| " + " | ".join(cells) + " |")
+    return lines

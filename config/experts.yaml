@@ -15,6 +15,7 @@
 #                                 Thresholds: an ant maze cell is 4 units and a 1000-step (100 s) navigate
 #                                 episode crosses several, so 1.0 u/s; the humanoid (2000 steps = 50 s per
 #                                 episode) 0.5 u/s. A standing or flailing policy scores about 0.
+#                                 `smoke: true` (config/smoke.yaml) records the check and passes anyway.
 ant:
   train_steps: 400000
   seed_steps: 10000
@@ -34,7 +35,7 @@ ant:
   env_steps_per_chunk: 10
   log_interval: 10000
   seed: 0
-  gate: {directions: 8, steps: 100, min_speed: 1.0}
+  gate: {directions: 8, steps: 100, min_speed: 1.0, smoke: false}
 humanoid:
   train_steps: 40000000
   seed_steps: 10000
@@ -54,4 +55,4 @@ humanoid:
   env_steps_per_chunk: 40
   log_interval: 100000
   seed: 0
-  gate: {directions: 8, steps: 200, min_speed: 0.5}
+  gate: {directions: 8, steps: 200, min_speed: 0.5, smoke: false}

@@ -34,5 +34,21 @@ figures:                  # the figures' sweeps, shrunk to the smoke datasets an
   fig5: {datasets: [pointmaze-medium-stitch-v0], etas: [0.0, 0.1]}
   fig6: {datasets: [pointmaze-medium-navigate-v0, pointmaze-medium-stitch-v0]}
   curves: {datasets: [pointmaze-medium-navigate-v0, pointmaze-medium-stitch-v0]}
+experts:                  # smoke-sized experts, so that a smoke dataset of any family builds in minutes; they
+  ant:                    # cannot walk, so their gate is a smoke gate (recorded in every dataset's sidecar)
+    train_steps: 2000
+    seed_steps: 500
+    log_interval: 500
+    actor_hidden_dims: [32, 32]
+    critic_hidden_dims: [32, 32]
+    gate: {directions: 2, steps: 20, smoke: true}
+  humanoid:               # steps in multiples of its 40 env steps per chunk
+    train_steps: 2000
+    seed_steps: 400
+    update_every: 1
+    log_interval: 400
+    actor_hidden_dims: [32, 32]
+    critic_hidden_dims: [32, 32]
+    gate: {directions: 2, steps: 20, smoke: true}
 report:
   run_rows: true          # one CSV per run under paper_figs/smoke/runs/ (as config/long.yaml commits them)

@@ -176,3 +176,24 @@ def test_figure_sweep_values_are_checked():
     cfg = smoke()
     cfg["figures"]["fig6"]["datasets"] = ["pointmaze-tiny-stitch-v0"]
     assert "unknown dataset 'pointmaze-tiny-stitch-v0'" in rejected(cfg)
+
+
+def test_describe_says_what_runs_a_caption_covers():
+    cfg = C.load(REPO / "config" / "smoke.yaml")
+    text = C.describe(cfg, C.cells(cfg))
+    assert text.startswith("smoke scale: 7 methods, 2 datasets, 3 variants, seeds 0, 1 (36 runs); ")
+    assert "500 gradient steps, batch 256, 2 episodes per task" in text and "last 1 evaluation" in text
+    long = C.load(REPO / "config" / "long.yaml")
+    assert "1,000,000 gradient steps" in C.describe(long, C.cells(long))
+    one = C.describe(cfg, [C.Cell("gcivl", "pointmaze-medium-stitch-v0", "default", 0)])
+    assert "1 method, 1 dataset, 1 variant, seed 0 (1 run)" in one
+    # cells whose steps differ give the range
+    cfg["overrides"]["gcivl"] = {"train_steps": 900}
+    assert "500-900 gradient steps" in C.describe(cfg, C.cells(cfg))
+
+
+def test_a_configured_expert_is_checked_before_any_work_even_if_no_dataset_needs_it():
+    cfg = yaml.safe_load((REPO / "config" / "smoke.yaml").read_text())
+    cfg["experts"]["humanoid"]["log_interval"] = 500  # the humanoid collects 40 env steps per chunk
+    with pytest.raises(C.ConfigError, match="experts.humanoid: log_interval 500 must be a multiple of env_steps_per_chunk 40"):
+        C.load(cfg)

@@ -90,6 +90,10 @@ def test_gate_rejects_an_expert_that_does_not_walk(tiny_expert, tmp_path):
     with pytest.raises(RuntimeError, match="fails the direction gate"):
         sac.gate(out, gate, seed=1, out_path=tmp_path / "gate.json")
     assert not (tmp_path / "gate.json").exists()
+    # The same expert under a smoke gate: measured and recorded the same, passed, and marked as smoke.
+    record = sac.gate(out, {**gate, "smoke": True}, seed=1, out_path=tmp_path / "gate.json")
+    assert record["passed"] and record["smoke"] and not record["walks"]
+    assert json.loads((tmp_path / "gate.json").read_text())["smoke"] is True
 
 
 class _Walker:

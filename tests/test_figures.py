@@ -85,3 +85,27 @@ def test_fig3_from_value_maps(tmp_path):
         io.save_parquet(paths[-1], frame, meta)
     out = figures.fig3(paths, tmp_path / "fig3", "test")
     assert all(p.stat().st_size > 5000 for p in out)
+
+
+def test_performance_profile_fractions_above_each_threshold(tmp_path):
+    # GCIVL: 3 seeds at 0%, 40%, 80% on one dataset; CGCIVL: 90% and 100% on two datasets (one seed each).
+    paths = [synthetic_run(tmp_path / "runs", "gcivl", DATASETS[0], s, {10: [r] * 5})
+             for s, r in enumerate([0.0, 0.4, 0.8])]
+    paths += [synthetic_run(tmp_path / "runs", "cgcivl", d, 0, {10: [r] * 5}) for d, r in zip(DATASETS, [0.9, 1.0])]
+    out = figures.performance_profile(paths, 1, tmp_path / "profile", "test")
+    assert [p.suffix for p in out] == [".png", ".pdf", ".csv"]
+    at = pd.read_csv(out[-1]).set_index(["method", "tau"]).round(3)  # the CSV keeps 4 decimals
+    assert at.loc[("gcivl", 0.0), "fraction"] == pytest.approx(2 / 3, abs=1e-3)  # strictly above: 0% is not above 0
+    assert at.loc[("gcivl", 50.0), "fraction"] == pytest.approx(1 / 3, abs=1e-3)
+    assert at.loc[("cgcivl", 95.0), "fraction"] == pytest.approx(0.5)
+    assert at.loc[("gcivl", 50.0), "ci_low"] < 1 / 3 < at.loc[("gcivl", 50.0), "ci_high"]
+    # CGCIVL's single seed per dataset: nothing to resample, the band is the line
+    cg = at.loc["cgcivl"]
+    assert (cg.ci_low == cg.fraction).all() and (cg.ci_high == cg.fraction).all()
+    assert set(at.index.get_level_values("method")) == {"gcivl", "cgcivl"}  # methods not run are not drawn
+
+
+def test_titles_claim_an_interval_only_where_points_have_seeds_to_resample():
+    assert figures._spread(pd.Series([1, 1])) == "1 seed per point, no interval"
+    assert figures._spread(pd.Series([3, 3])) == "3 seeds per point; shaded: 95% CI over seeds"
+    assert "where a point has 2 or more" in figures._spread(pd.Series([1, 3]))

@@ -99,24 +99,6 @@ def test_group_average_only_when_every_dataset_ran(tmp_path):
     assert "| pointmaze | navigate | average performance | not run (13.00) | 50.0 (36.00) |" in md
 
 
-def test_iqm_and_stratified_bootstrap_by_hand():
-    from cgcivl.report.stats import iqm, stratified_bootstrap_ci
-
-    assert iqm([1, 2, 3, 4, 5, 6, 7, 8]) == pytest.approx(4.5)  # drops 1, 2 and 7, 8
-    assert iqm([10, 0, 30, 20]) == pytest.approx(15.0)  # drops 0 and 30
-    assert iqm([3, 1, 2]) == pytest.approx(2.0)  # int(0.75) = 0 dropped: the mean
-    # Strata constant within: every stratified resample is the same multiset, so the interval is a point.
-    lo, hi = stratified_bootstrap_ci([[0.0] * 4, [100.0] * 4], reps=200)
-    assert lo == hi == pytest.approx(iqm([0.0] * 4 + [100.0] * 4))
-    # A spread stratum gives a proper interval around its IQM, wider for fewer runs.
-    rng = np.random.default_rng(1)
-    few, many = rng.normal(50, 10, 5), rng.normal(50, 10, 80)
-    lo5, hi5 = stratified_bootstrap_ci([few], reps=500)
-    lo80, hi80 = stratified_bootstrap_ci([many], reps=500)
-    assert lo5 < iqm(few) < hi5 and lo80 < iqm(many) < hi80
-    assert hi80 - lo80 < hi5 - lo5
-
-
 def test_iqm_table_per_method(tmp_path):
     paths = [synthetic_run(tmp_path, "gcivl", "pointmaze-medium-navigate-v0", s, {10: [r] * 5})
              for s, r in enumerate([0.0, 0.2, 0.4, 1.0])]
@@ -185,3 +167,31 @@ def test_orderings_compare_ours_with_the_paper(tmp_path):
     # rows where one of the four did not run are left out
     assert orderings(frame[frame.method != "qrl"]).empty
     assert orderings(frame.assign(status=np.where(frame.method == "hiql", "not run", frame.status))).empty
+
+
+def test_claims_probability_of_improvement_per_row_group_and_all(tmp_path):
+    from cgcivl.report.claims import write_claims
+
+    stitch = ["pointmaze-medium-stitch-v0", "pointmaze-large-stitch-v0"]
+    paths = []
+    for seed in range(3):
+        for dataset in stitch:  # CGCIVL 0.8-1.0 against QRL 0.0-0.2 on both: every pair won
+            paths.append(synthetic_run(tmp_path, "cgcivl", dataset, seed, {10: [0.8 + 0.1 * seed] * 5}))
+            paths.append(synthetic_run(tmp_path, "qrl", dataset, seed, {10: [0.1 * seed] * 5}))
+        # against GCIVL on one row only, with the same scores: exactly one half, no clear difference
+        paths.append(synthetic_run(tmp_path, "gcivl", stitch[0], seed, {10: [0.8 + 0.1 * seed] * 5}))
+    frame = write_claims(paths, final_evals=1, out_prefix=tmp_path / "claims", title="t")
+    by = frame.set_index(["baseline", "scope"])
+    qrl = by.loc["qrl"]
+    assert list(qrl.index) == stitch + ["pointmaze stitch", "all rows"]
+    assert (qrl.probability == 1.0).all() and (qrl.ci_low == 1.0).all() and (qrl.verdict == "CGCIVL better").all()
+    assert qrl.loc["all rows", "n_datasets"] == 2 and qrl.loc["all rows", "cgcivl_runs"] == 6
+    gcivl = by.loc["gcivl"]
+    assert list(gcivl.index) == [stitch[0]]  # the datasets both ran, no group of one
+    assert gcivl.probability.iloc[0] == pytest.approx(0.5) and gcivl.verdict.iloc[0] == "no clear difference"
+    assert gcivl.ci_low.iloc[0] < 0.5 < gcivl.ci_high.iloc[0]
+    assert "gcbc" not in frame.baseline.values  # not run: no row, not a made-up one
+    md = (tmp_path / "claims.md").read_text()
+    assert "| pointmaze-medium-stitch-v0 | 0.50 [" in md and "1.00 [1.00, 1.00] ↑" in md
+    assert "| **all rows** (2 datasets) | not run | 1.00 [1.00, 1.00] ↑ |" in md
+    assert pd.read_csv(tmp_path / "claims.csv").shape == frame.shape

@@ -1,7 +1,10 @@
 """The Snakemake workflow end to end at smoke scale, in a copy of the repository's tracked files."""
 import json
+import os
 import re
+import shlex
 import shutil
+import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -13,7 +16,7 @@ import yaml
 from conftest import REPO
 
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
-TRACKED = ["Snakefile", "table1", "config", "workflow"]
+TRACKED = ["Snakefile", "config", "workflow"]
 
 
 @pytest.fixture(scope="module")
@@ -25,9 +28,18 @@ def workdir(tmp_path_factory):
     return root
 
 
-def snakemake(workdir, *args, check=True):
-    # A bound, so that a hung job (e.g. workers that never start) fails the test instead of blocking CI.
-    proc = subprocess.run([*SNAKEMAKE, *args], cwd=workdir, capture_output=True, text=True, timeout=1200)
+def snakemake(workdir, *args, check=True, timeout=1200):
+    # A bound, so that a hung job (e.g. workers that never start) fails the test instead of blocking CI; on
+    # timeout the whole process group goes (Snakemake and its jobs), so no orphaned job trains on.
+    with subprocess.Popen([*SNAKEMAKE, *args], cwd=workdir, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                          text=True, start_new_session=True) as child:
+        try:
+            stdout, stderr = child.communicate(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            os.killpg(child.pid, signal.SIGKILL)
+            child.communicate()
+            raise
+    proc = subprocess.CompletedProcess(child.args, child.returncode, stdout, stderr)
     if check and proc.returncode != 0:
         raise AssertionError(f"snakemake {' '.join(args)} failed:\n{proc.stdout[-3000:]}\n{proc.stderr[-5000:]}")
     return proc
@@ -35,14 +47,12 @@ def snakemake(workdir, *args, check=True):
 
 @pytest.mark.parametrize("configfile", [None, "config/smoke.yaml", "config/paper.yaml"])
 def test_dry_run_with_every_config(workdir, configfile):
-    args = ["-n", "--cores", "2"] + (["--configfile", configfile] if configfile else []) + ["table1"]
+    args = ["-n", "--cores", "2", "table1"] + (["--configfile", configfile] if configfile else [])
     out = snakemake(workdir, *args).stdout
     name = yaml.safe_load((REPO / (configfile or "config/config.yaml")).read_text())["name"]
-    assert f"paper_figs/{name}/table1.md" in out
+    assert f"paper_figs/{name}/table1.md" in out and f"paper_figs/{name}/table1_claims.md" in out
     if configfile == "config/paper.yaml":
-        # (The form above builds the default target `all`: the file `table1` is read as a config file.)
-        table_only = snakemake(workdir, "-n", "--cores", "2", "table1", "--configfile", configfile).stdout
-        assert re.search(r"^train\s+1512$", table_only, re.M)  # 7 methods x 27 datasets x 8 seeds
+        assert re.search(r"^train\s+1512$", out, re.M)  # 7 methods x 27 datasets x 8 seeds
     if configfile is None:
         # --config alone lands on top of the default config (it does not replace it)
         one_seed = snakemake(workdir, "-n", "--cores", "2", "--config", "restrict={seeds: [0]}", "--", "table1").stdout
@@ -70,7 +80,8 @@ def test_bad_config_stops_before_any_job(workdir):
 
 
 def test_smoke_workflow_end_to_end(workdir):
-    snakemake(workdir, "--cores", "2", "--configfile", "config/smoke.yaml", "--", "all")
+    # ~7 minutes on 2 idle cores; the bound leaves room for a machine busy with other work
+    snakemake(workdir, "--cores", "2", "all", "--configfile", "config/smoke.yaml", timeout=2700)
     figs = workdir / "paper_figs" / "smoke"
     for fig in ("fig1", "fig3", "fig4", "fig5", "fig6", "curves"):
         for ext in ("png", "pdf"):
@@ -95,6 +106,23 @@ def test_smoke_workflow_end_to_end(workdir):
     provenance = json.loads((figs / "provenance.json").read_text())
     assert provenance["runs"] == len(runs) and provenance["config"]["name"] == "smoke"
     assert len(provenance["git_commits"]) == 1 and provenance["versions"][0]["jax"]
+    claims = pd.read_csv(figs / "table1_claims.csv")
+    assert set(claims.baseline) == {"gcbc", "gcivl", "gciql", "qrl", "crl", "hiql"}
+    assert set(claims.scope) == {"pointmaze-medium-navigate-v0", "pointmaze-medium-stitch-v0", "all rows"}
+    assert claims.probability.between(0, 1).all() and (claims.ci_low <= claims.ci_high).all()
+    profile = pd.read_csv(figs / "performance_profile.csv")
+    assert set(profile.method) == set(claims.baseline) | {"cgcivl"} and (profile.n_runs == 4).all()
+
+    # Snakemake's report of the run: one page holding Table 1, the claims and every figure.
+    snakemake(workdir, "--report", "paper_figs/smoke/report.html", "--configfile", "config/smoke.yaml")
+    items = report_items(figs / "report.html")
+    expected = [f"{name}.png" for name in ("fig1", "fig3", "fig4", "fig5", "fig6", "curves", "performance_profile")]
+    expected += ["table1.md", "table1.csv", "table1.tex", "table1_iqm.csv", "table1_claims.md", "runs.csv",
+                 "provenance.json", "curves.csv"]
+    for name in expected:  # the report names each item by its file name
+        assert name in items, f"{name} is not in the report ({sorted(items)})"
+        assert "smoke scale" in items[name]["caption"], name
+    assert items["fig4.png"]["mime_type"] == "image/png" and items["table1.md"]["mime_type"] == "text/markdown"
 
     run_dir = workdir / "results" / "smoke" / "runs" / "gcivl" / "pointmaze-medium-stitch-v0" / "default" / "seed1"
     evals = pd.read_parquet(run_dir / "eval.parquet")
@@ -130,6 +158,16 @@ def test_smoke_workflow_end_to_end(workdir):
     assert ((run_dir / "eval.parquet").read_bytes(), (run_dir / "train.parquet").read_bytes()) == first
 
 
+def report_items(html_path) -> dict:
+    """The result items embedded in a Snakemake report page: {path: {caption, mime_type, ...}}."""
+    html = Path(html_path).read_text()
+    items = {}
+    for match in re.finditer(r'"name": "([^"]+)", "filename": "[^"]*", "labels": .*?"caption": "((?:[^"\\]|\\.)*)", '
+                             r'"mime_type": "([^"]+)"', html):
+        items[match.group(1)] = {"caption": json.loads(f'"{match.group(2)}"'), "mime_type": match.group(3)}
+    return items
+
+
 def test_expert_gate_decides_whether_an_ant_maze_is_collected(workdir):
     cfg = yaml.safe_load((REPO / "config" / "smoke.yaml").read_text())
     cfg.update(name="antchain", datasets=["antmaze-medium-stitch-v0"], methods=["gcbc"], variants=["default"])
@@ -158,8 +196,6 @@ def test_kill_9_of_the_workflow_then_rerun_resumes_and_matches(workdir):
     """Kill the whole Snakemake process group mid-training; `--unlock`, then the same command again: the
     job resumes from its checkpoint and its Parquet equals an uninterrupted run's (another config name,
     the same cell)."""
-    import os
-    import signal
     import time
 
     base = yaml.safe_load((REPO / "config" / "smoke.yaml").read_text())
@@ -201,3 +237,64 @@ def test_changing_one_hyperparameter_reruns_only_its_cells(workdir):
     (workdir / "onehp.yaml").write_text(yaml.safe_dump(cfg))
     out = snakemake(workdir, "-n", "--cores", "2", "--configfile", "onehp.yaml", "--", "table1").stdout
     assert re.search(r"^train\s+1$", out, re.M) and "method=gcivl" in out and "method=gcbc" not in out
+
+
+def readme_commands() -> list[list[str]]:
+    """The snakemake commands of README's fenced code blocks, as written: continuation lines joined,
+    comments cut, each command of an `a && b` chain on its own."""
+    blocks = re.findall(r"```(?:bash|sh)\n(.*?)```", (REPO / "README.md").read_text(), re.S)
+    commands = []
+    for line in "\n".join(blocks).replace("\\\n", " ").splitlines():
+        for part in re.split(r"\s&&\s", re.split(r"\s#\s", line)[0]):
+            words = shlex.split(part)
+            if words and Path(words[0]).name == "snakemake":
+                commands.append(words)
+    return commands
+
+
+@pytest.mark.parametrize("words", readme_commands(), ids=" ".join)
+def test_readme_commands_dry_run_as_written(workdir, words):
+    if "--report" in words:
+        pytest.skip("a report of finished runs: built and checked by test_smoke_workflow_end_to_end")
+    proc = snakemake(workdir, "-n", *words[1:], check=False)
+    assert proc.returncode == 0, f"{' '.join(words)}:\n{proc.stdout[-2000:]}\n{proc.stderr[-3000:]}"
+    assert "This was a dry-run" in proc.stdout or "Nothing to be done" in proc.stdout
+
+
+def targets_after_configfile(command: str) -> list[str]:
+    """Words after `--configfile` that Snakemake would read as config files but are not (targets)."""
+    words, wrong, reading = shlex.split(command, posix=True), [], False
+    for word in words:
+        if word == "--configfile":
+            reading = True
+        elif word.startswith("-"):
+            reading = False
+        elif reading and not word.endswith((".yaml", ".yml", "...")) and "<" not in word:
+            wrong.append(word)
+    return wrong
+
+
+def test_no_documented_command_puts_a_target_after_configfile():
+    docs = [REPO / "README.md", REPO / "REPRODUCTION.md", REPO / "BENCHMARKS.md", REPO / "Snakefile",
+            *(REPO / "config").glob("*.yaml"), *(REPO / "workflow").rglob("*.smk"), *(REPO / "workflow").rglob("*.yaml")]
+    slips = []
+    for path in docs:
+        text = path.read_text().replace("\\\n", " ")
+        for command in re.findall(r"snakemake [^`\n]*", text):
+            command = re.split(r"\s#\s|\s{3,}", command)[0]  # a trailing comment
+            try:
+                wrong = targets_after_configfile(command)
+            except ValueError:  # unbalanced quotes: a command cut at the end of a line
+                continue
+            if wrong:
+                slips.append(f"{path.relative_to(REPO)}: {command!r} reads {wrong} as config files")
+    assert not slips, "\n".join(slips)
+
+
+def test_lint_reports_only_the_items_the_snakefile_explains(workdir):
+    out = snakemake(workdir, "--lint", check=False)
+    kinds = set(re.findall(r"^    \* (.+?):?$", out.stdout + out.stderr, re.M))
+    explained = {"No log directive defined", "Specify a conda environment or container for each rule."}
+    assert kinds <= explained, kinds - explained
+    for kind in explained:  # each explained in the Snakefile's comment
+        assert kind.rstrip(".") in (workdir / "Snakefile").read_text()

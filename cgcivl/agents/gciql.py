@@ -25,7 +25,7 @@ class GCIQL:
     def __init__(self, hp: dict, action_dim: int, batched: bool = True):
         if hp["actor_loss"] not in ("ddpgbc", "awr"):
             raise ValueError(f"gciql actor_loss {hp['actor_loss']!r}: allowed 'ddpgbc', 'awr'")
-        self.hp, self.batched = hp, batched
+        self.hp = hp  # `batched`: make_agent's one signature; this agent merges no forwards (BENCHMARKS.md, Issue 19)
         dims = tuple(hp["value_hidden_dims"])
         self.value_net = nets.GCValue(dims, layer_norm=hp["layer_norm"], num_ensemble=1)
         self.critic_net = nets.GCValue(dims, layer_norm=hp["layer_norm"], num_ensemble=2)

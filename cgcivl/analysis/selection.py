@@ -16,6 +16,8 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from cgcivl import io
+
 POLICY_VALUE = "V_theta_v"
 
 
@@ -65,19 +67,18 @@ def render_markdown(runs: pd.DataFrame, verdict: pd.DataFrame, chosen: str | Non
              f"{criterion['max_below_floor']:g}; unconnected pairs not over-estimated where there are at least "
              f"{criterion['min_unconnected']}; score = mean over datasets of the mean |error| of V_theta_v on "
              "in-trajectory and connected pairs).", "",
-             f"**Chosen: {chosen or 'none (no candidate passes every gate)'}**", "",
-             "| variant | what | score | passes |", "|---|---|---|---|"]
-    for r in verdict.itertuples():
-        name = f"**{r.variant}**" if r.chosen else r.variant
-        lines.append(f"| {name} | {descriptions.get(r.variant, '')} | {fmt(r.score)} | {'yes' if r.passes else 'no'} |")
+             f"**Chosen: {chosen or 'none (no candidate passes every gate)'}**", ""]
+    lines += io.markdown_table(["variant", "what", "score", "passes"], [
+        [f"**{r.variant}**" if r.chosen else r.variant, descriptions.get(r.variant, ""), fmt(r.score),
+         "yes" if r.passes else "no"] for r in verdict.itertuples()])
     cols = [c for c in ["abs_err_in_v", "abs_err_con_v", "err_con_v", "below_floor_v", "abs_err_in_d", "abs_err_con_d",
                         "below_floor_d", "unconnected_pairs", "err_unc_v", "gap_td", "gap_distill", "gap_random",
                         "vv_below_floor_random", "vd_below_floor_random"] if c in runs]
     lines += ["", "Per run (V_theta_v: _v, V_theta_d: _d; gap = V_v - V_d and below-floor shares from the last "
-              "training chunk's diagnostics):", "",
-              "| variant | dataset | " + " | ".join(cols) + " |", "|---|---|" + "---|" * len(cols)]
-    for r in runs.sort_values(["variant", "dataset"]).itertuples():
-        lines.append(f"| {r.variant} | {r.dataset} | " + " | ".join(fmt(getattr(r, c)) for c in cols) + " |")
+              "training chunk's diagnostics):", ""]
+    lines += io.markdown_table(["variant", "dataset", *cols], [
+        [r.variant, r.dataset, *(fmt(getattr(r, c)) for c in cols)]
+        for r in runs.sort_values(["variant", "dataset"]).itertuples()])
     return "\n".join(lines) + "\n"
 
 

@@ -339,7 +339,10 @@ def held_out_directions(n: int) -> np.ndarray:
 
 def gate(expert_dir, gate_hp: dict, seed: int, out_path) -> dict:
     """Check that the expert walks where it is told: mean velocity along held-out commanded directions
-    at least `min_speed`. Writes `out_path` (JSON) only when it passes; raises otherwise."""
+    at least `min_speed`. Writes `out_path` (JSON) only when it passes; raises otherwise.
+
+    A smoke gate (`smoke: true`, for CI-sized experts that cannot walk) measures and records the same, and
+    passes whatever it finds; its record, and so every dataset collected with it, says `"smoke": true`."""
     policy = load_policy(expert_dir)
     kind = policy.record["kind"]
     env = make_xy_env(kind, resample_interval=10**9)
@@ -349,8 +352,9 @@ def gate(expert_dir, gate_hp: dict, seed: int, out_path) -> dict:
     env.close()
     result = {"kind": kind, "expert_dir": str(expert_dir), "min_speed": gate_hp["min_speed"],
               "mean_velocity": float(velocities.mean()), "velocities": velocities.tolist(),
-              "steps": gate_hp["steps"], "passed": bool(velocities.mean() >= gate_hp["min_speed"]),
-              "created": io.utc_now()}
+              "steps": gate_hp["steps"], "walks": bool(velocities.mean() >= gate_hp["min_speed"]),
+              "smoke": bool(gate_hp.get("smoke", False)), "created": io.utc_now()}
+    result["passed"] = result["walks"] or result["smoke"]
     if not result["passed"]:
         raise RuntimeError(
             f"expert {expert_dir} fails the direction gate: mean velocity along the commanded direction "

@@ -18,6 +18,8 @@ import pandas as pd  # noqa: E402
 import seaborn as sns  # noqa: E402
 
 from cgcivl import io  # noqa: E402
+from cgcivl.report.stats import score_distribution  # noqa: E402
+from cgcivl.report.table1 import METHOD_LABELS, METHODS, default_runs  # noqa: E402
 from cgcivl.results import final_successes, load_evals, run_curves  # noqa: E402
 
 INTERVAL = dict(errorbar=("ci", 95), n_boot=1000, seed=0)
@@ -60,6 +62,18 @@ def _seeds(n: int) -> str:
     return f"{n} seed{'s' if n != 1 else ''}"
 
 
+def _spread(seeds_per_point: pd.Series, band: str = "95% CI over seeds", per: str = "point") -> str:
+    """What a figure's shading is, from the number of seeds behind each plotted point: no interval is
+    claimed where a point has a single seed (nothing to resample)."""
+    low, high = int(seeds_per_point.min()), int(seeds_per_point.max())
+    seeds = _seeds(low) if low == high else f"{low}-{high} seeds"
+    if high < 2:
+        return f"{seeds} per {per}, no interval"
+    if low < 2:
+        return f"{seeds} per {per}; shaded: {band} where a {per} has 2 or more"
+    return f"{seeds} per {per}; shaded: {band}"
+
+
 def _check_runs(frame: pd.DataFrame, datasets, what: str) -> None:
     missing = [d for d in datasets if d not in set(frame["dataset"])]
     if missing:
@@ -77,8 +91,8 @@ def fig1(eval_paths, spec: dict, final_evals: int, out_prefix, scale: str) -> li
         sns.lineplot(data=runs[runs.dataset == dataset], x="alpha", y="success", marker="o", ax=ax, **INTERVAL)
         ax.set(title=short_name(dataset), xlabel=r"$\alpha$ (share of in-trajectory goals, Eq. 4)",
                ylabel="success rate (%)", ylim=(-2, 102), xlim=(-0.05, 1.05))
-    fig.suptitle(f"Fig. 1: {spec['method'].upper()} under varying $\\alpha$ ({scale} scale, "
-                 f"{_seeds(runs.seed.nunique())}, 95% CI)")
+    fig.suptitle(f"Fig. 1: {spec['method'].upper()} under varying $\\alpha$ ({scale} scale; "
+                 f"{_spread(runs.groupby(['dataset', 'alpha']).seed.nunique())})")
     return save_figure(fig, out_prefix)
 
 
@@ -95,7 +109,7 @@ def curves_figure(eval_paths, datasets, hue_of, title: str, out_prefix, palette=
                      hue_order=order, palette=palette, ax=ax, **INTERVAL)
         ax.set(title=short_name(dataset), xlabel="gradient steps", ylabel="success rate (%)", ylim=(-2, 102))
         ax.legend(title=None, fontsize="small")
-    fig.suptitle(f"{title} ({_seeds(curves.seed.nunique())}, shaded: 95% CI)")
+    fig.suptitle(f"{title} ({_spread(curves.groupby(['dataset', 'curve', 'step']).seed.nunique())})")
     return save_figure(fig, out_prefix)
 
 
@@ -147,6 +161,40 @@ def curves(eval_paths, spec, out_prefix, scale: str) -> list[Path]:
     fig.suptitle(f"Success vs gradient steps ({scale} scale; bold: mean over seeds, thin: each seed)")
     with io.atomic_path(Path(f"{out_prefix}.csv")) as tmp:
         runs.sort_values(["dataset", "method", "seed", "step"]).to_csv(tmp, index=False, float_format="%.4f")
+    return save_figure(fig, out_prefix) + [Path(f"{out_prefix}.csv")]
+
+
+PROFILE_TAUS = np.linspace(0, 100, 101)
+
+
+def performance_profile(eval_paths, final_evals: int, out_prefix, scale: str) -> list[Path]:
+    """Performance profiles of the methods of Table 1 (Agarwal et al., 2021): for each success threshold
+    tau, the fraction of a method's runs (final success, every dataset it ran) above tau, with a 95%
+    stratified-bootstrap band (strata: datasets); the plotted numbers as `<out_prefix>.csv`."""
+    runs = default_runs(eval_paths, final_evals)
+    rows = []
+    sns.set_theme(style="whitegrid")
+    fig, (ax,) = _panels(1, width=6.5, height=4.2)
+    for method, colour in zip(METHODS, sns.color_palette("colorblind", len(METHODS))):
+        mine = runs[runs.method == method]
+        if mine.empty:
+            continue
+        strata = [g.success.to_numpy() for _, g in mine.groupby("dataset")]
+        profile, low, high = score_distribution(strata, PROFILE_TAUS)
+        ax.plot(PROFILE_TAUS, profile, color=colour, lw=2,
+                label=f"{METHOD_LABELS[method]} ({len(mine)} runs, {len(strata)} datasets)")
+        ax.fill_between(PROFILE_TAUS, low, high, color=colour, alpha=0.15, lw=0)
+        rows += [{"method": method, "tau": t, "fraction": p, "ci_low": lo, "ci_high": hi, "n_runs": len(mine),
+                  "n_datasets": len(strata)} for t, p, lo, hi in zip(PROFILE_TAUS, profile, low, high)]
+    if not rows:
+        raise ValueError("performance_profile: no default-variant runs to profile")
+    ax.set(xlabel=r"success rate threshold $\tau$ (%)", ylabel=r"fraction of runs with success $> \tau$",
+           xlim=(0, 100), ylim=(-0.02, 1.02))
+    ax.legend(title=None, fontsize="small")
+    seeds = runs.groupby(["method", "dataset"]).seed.nunique()
+    fig.suptitle(f"Performance profiles ({scale} scale; {_spread(seeds, '95% stratified-bootstrap CI', 'dataset')})")
+    with io.atomic_path(Path(f"{out_prefix}.csv")) as tmp:
+        pd.DataFrame(rows).to_csv(tmp, index=False, float_format="%.4f")
     return save_figure(fig, out_prefix) + [Path(f"{out_prefix}.csv")]
 
 

@@ -33,9 +33,10 @@ def run_record(eval_path) -> dict:
     return json.loads(path.read_text())
 
 
-def runs_frame(eval_paths, records: list[dict], final_evals: int) -> pd.DataFrame:
-    """One row per run: its cell, final success (%), train steps, timings and commit."""
-    success = final_successes(load_evals(eval_paths), final_evals)
+def runs_frame(evals: pd.DataFrame, records: list[dict], final_evals: int) -> pd.DataFrame:
+    """One row per run (`evals`: the runs' evaluation episodes, results.load_evals): its cell, final
+    success (%), train steps, timings and commit."""
+    success = final_successes(evals, final_evals)
     rows = []
     for record in records:
         rows.append({**{k: record["cell"][k] for k in KEYS},
@@ -49,8 +50,9 @@ def runs_frame(eval_paths, records: list[dict], final_evals: int) -> pd.DataFram
 
 def write_run_rows(eval_path, final_evals: int, out) -> pd.DataFrame:
     """One finished run's tidy rows (its curve, with runs_frame's columns on every row), written atomically."""
-    summary = runs_frame([eval_path], [run_record(eval_path)], final_evals)
-    curve = run_curves(load_evals([eval_path])).rename(columns={"success": "success_at_step"})
+    evals = load_evals([eval_path])
+    summary = runs_frame(evals, [run_record(eval_path)], final_evals)
+    curve = run_curves(evals).rename(columns={"success": "success_at_step"})
     rows = curve.merge(summary, on=KEYS, how="left", validate="many_to_one")
     with io.atomic_path(Path(out)) as tmp:
         rows.to_csv(tmp, index=False, float_format="%.4f")
@@ -80,7 +82,7 @@ def write_provenance(eval_paths, final_evals: int, config: dict, out_dir) -> pd.
     """runs.csv and provenance.json in out_dir, each written atomically."""
     out_dir = Path(out_dir)
     records = [run_record(p) for p in eval_paths]  # read once, before anything is written
-    frame = runs_frame(eval_paths, records, final_evals)
+    frame = runs_frame(load_evals(eval_paths), records, final_evals)
     with io.atomic_path(out_dir / "runs.csv") as tmp:
         frame.to_csv(tmp, index=False, float_format="%.4f")
     io.save_json(out_dir / "provenance.json", provenance(records, config))

@@ -18,9 +18,9 @@ RANK_COLUMNS = {"sources_compared": "sources", "all_unconnected_below_connected"
 
 def _markdown(frame: pd.DataFrame, columns: dict) -> str:
     shown = frame[["run", "value", *columns]].rename(columns=columns)
-    header = "| " + " | ".join(shown.columns) + " |\n|" + "---|" * len(shown.columns) + "\n"
     fmt = lambda v: f"{v:.3g}" if isinstance(v, float) else str(v)  # noqa: E731
-    return header + "".join("| " + " | ".join(fmt(v) for v in row) + " |\n" for row in shown.itertuples(index=False))
+    rows = [[fmt(v) for v in row] for row in shown.itertuples(index=False)]
+    return "\n".join(io.markdown_table(shown.columns, rows)) + "\n"
 
 
 def write_section3_report(summary_paths, out_prefix, title: str) -> pd.DataFrame:

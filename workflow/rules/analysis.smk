@@ -39,10 +39,6 @@ rule value_analysis:
         "../scripts/value_analysis.py"
 
 
-def analysis_path(cell):
-    return f"{RESULTS}/analysis/{cell.method}/{cell.dataset}/{cell.variant}/seed{cell.seed}/section3.csv"
-
-
 rule selection:
     # Every cell of the config, scored by value accuracy (cgcivl.analysis.selection; criterion in the
     # config's `selection` block, declared in REPRODUCTION.md before the grid ran).
@@ -71,10 +67,11 @@ rule section3_report:
     input:
         summaries=[analysis_path(cell) for cell in C.report_cells(config)],
     output:
-        csv=f"{FIGS}/section3.csv",
-        md=f"{FIGS}/section3.md",
+        csv=report_item(f"{FIGS}/section3.csv", "section3", "Value analysis", "Section 3", format="tidy CSV"),
+        md=report_item(f"{FIGS}/section3.md", "section3", "Value analysis", "Section 3", format="markdown"),
     params:
         title=f"Section 3 value analysis ({NAME} scale)",
+        about=C.describe(config, C.report_cells(config)),
     threads: 1
     resources:
         mem_mb=2000,

@@ -1,12 +1,6 @@
 # Datasets in OGBench's format, collected by OGBench's protocol at this config's scale.
 
 
-def dataset_expert(w):
-    """The gated expert an ant or humanoid maze is collected with; nothing for the others."""
-    kind = C.expert_kind(w.dataset)
-    return [] if kind is None else [f"{RESULTS}/experts/{kind}/gate.json"]
-
-
 rule dataset:
     input:
         expert=dataset_expert,

@@ -2,15 +2,6 @@
 # OGBench's directional env and keeps its checkpoint and training curve; `expert_gate` checks that it walks
 # in the commanded direction, and only a passed gate lets a maze be collected with it.
 
-# Measured on a 2-core CPU (README): ant ~180 env steps/s, humanoid ~57 (update every 4, 1024x3 critic).
-EXPERT_CPU_STEPS_PER_S = {"ant": 180, "humanoid": 57}
-
-
-def expert_runtime_min(w):
-    hp = C.expert_hp(config, w.kind)
-    return max(30, int(1.5 * hp["train_steps"] / EXPERT_CPU_STEPS_PER_S[w.kind] / 60))
-
-
 rule expert:
     output:
         params=f"{RESULTS}/experts/{{kind}}/params.msgpack",

@@ -2,14 +2,6 @@
 # `snakemake fig4` trains what Fig. 4 needs and nothing else; rendering reads only their Parquet.
 
 
-def figure_evals(fig):
-    return lambda w: [f"{RESULTS}/{cell.run_dir}/eval.parquet" for cell in C.figure_cells(config, fig)]
-
-
-def figure_outputs(fig):
-    return multiext(f"{FIGS}/{fig}", ".png", ".pdf")
-
-
 for _fig in ("fig1", "fig4", "fig5", "fig6"):
 
     rule:
@@ -18,10 +10,11 @@ for _fig in ("fig1", "fig4", "fig5", "fig6"):
         input:
             evals=figure_evals(_fig),
         output:
-            figure_outputs(_fig),
+            **figure_outputs(_fig),
         params:
             fig=_fig,
             spec=lambda w, fig=_fig: C.figure_spec(config, fig),
+            about=lambda w, fig=_fig: C.describe(config, C.figure_cells(config, fig)),
             final_evals=config["eval"]["final_evals"],
             scale=NAME,
         threads: 1
@@ -38,10 +31,36 @@ rule curves:
     input:
         evals=figure_evals("curves"),
     output:
-        multiext(f"{FIGS}/curves", ".png", ".pdf", ".csv"),
+        png=report_item(f"{FIGS}/curves.png", "curves", "Learning curves", "success vs gradient steps"),
+        pdf=f"{FIGS}/curves.pdf",
+        csv=report_item(f"{FIGS}/curves.csv", "curves", "Learning curves", "the plotted numbers"),
     params:
         fig="curves",
         spec=lambda w: C.figure_spec(config, "curves"),
+        about=lambda w: C.describe(config, C.figure_cells(config, "curves")),
+        scale=NAME,
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
+        gpu=0,
+    script:
+        "../scripts/figure.py"
+
+
+rule performance_profile:
+    # Run-score distributions of Table 1's methods (Agarwal et al., 2021), and the plotted numbers as CSV.
+    input:
+        evals=[f"{RESULTS}/{cell.run_dir}/eval.parquet" for cell in CELLS],
+    output:
+        png=report_item(f"{FIGS}/performance_profile.png", "performance_profile", "Figures", "performance profile"),
+        pdf=f"{FIGS}/performance_profile.pdf",
+        csv=report_item(f"{FIGS}/performance_profile.csv", "performance_profile", "Figures",
+                        "performance profile (numbers)"),
+    params:
+        fig="performance_profile",
+        about=C.describe(config, TABLE1_CELLS),
+        final_evals=config["eval"]["final_evals"],
         scale=NAME,
     threads: 1
     resources:
@@ -74,9 +93,10 @@ rule fig3:
         maps=lambda w: [f"{RESULTS}/value_maps/{c.method}/{c.dataset}/{c.variant}/seed{c.seed}/"
                         f"task{C.figure_spec(config, 'fig3')['task']}.parquet" for c in C.figure_cells(config, "fig3")],
     output:
-        figure_outputs("fig3"),
+        **figure_outputs("fig3"),
     params:
         fig="fig3",
+        about=lambda w: C.describe(config, C.figure_cells(config, "fig3")),
         scale=NAME,
     threads: 1
     resources:

@@ -5,13 +5,19 @@ rule table1:
     input:
         evals=[f"{RESULTS}/{cell.run_dir}/eval.parquet" for cell in CELLS],
     output:
-        md=f"{FIGS}/table1.md",
-        csv=f"{FIGS}/table1.csv",
-        tex=f"{FIGS}/table1.tex",
-        iqm=f"{FIGS}/table1_iqm.csv",
+        md=report_item(f"{FIGS}/table1.md", "table1", "Table 1", "Table 1", format="markdown"),
+        csv=report_item(f"{FIGS}/table1.csv", "table1", "Table 1", "Table 1", format="tidy CSV"),
+        tex=report_item(f"{FIGS}/table1.tex", "table1", "Table 1", "Table 1", format="LaTeX"),
+        iqm=report_item(f"{FIGS}/table1_iqm.csv", "table1_iqm", "Table 1", "IQM per method", format="CSV"),
+        claims_md=report_item(f"{FIGS}/table1_claims.md", "claims", "Table 1", "P(CGCIVL > baseline)",
+                              format="markdown"),
+        claims_csv=report_item(f"{FIGS}/table1_claims.csv", "claims", "Table 1", "P(CGCIVL > baseline)",
+                               format="tidy CSV"),
     params:
         final_evals=config["eval"]["final_evals"],
         title=f"Table 1 ({NAME} scale)",
+        scale=NAME,
+        about=C.describe(config, TABLE1_CELLS),
     threads: 1
     resources:
         mem_mb=2000,
@@ -31,10 +37,12 @@ rule provenance:
         evals=[f"{RESULTS}/{cell.run_dir}/eval.parquet" for cell in REPORTED_CELLS],
         runs=[f"{RESULTS}/{cell.run_dir}/run.json" for cell in REPORTED_CELLS],
     output:
-        runs=f"{FIGS}/runs.csv",
-        provenance=f"{FIGS}/provenance.json",
+        runs=report_item(f"{FIGS}/runs.csv", "provenance", "Provenance", "every run", format="CSV"),
+        provenance=report_item(f"{FIGS}/provenance.json", "provenance", "Provenance", "what runs recorded",
+                               format="JSON"),
     params:
         final_evals=config["eval"]["final_evals"],
+        about=C.describe(config, REPORTED_CELLS),
     threads: 1
     resources:
         mem_mb=2000,

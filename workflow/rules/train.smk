@@ -4,27 +4,6 @@
 # seed's files where a job of its own would.
 
 
-def cell_of(w):
-    return C.Cell(w.method, w.dataset, w.variant, int(w.seed))
-
-
-def train_runtime(w):
-    # Minutes: 12 h per million steps (a generous GPU budget; the paper's 1M-step runs take a few hours on
-    # one GPU), at least 1 h. On 2 CPU cores no limit applies.
-    cell = C.Cell(w.method, w.dataset, w.variant, SEEDS[0] if VMAP_SEEDS else int(w.seed))
-    return max(60, int(12 * 60 * C.resolve(config, cell)["train_steps"] / 1e6))
-
-
-RUN_FILES = ("eval.parquet", "train.parquet", "run.json", "params.msgpack")
-VMAP_SEEDS = config["run"].get("vmap_seeds", False)
-SEEDS = C.job_seeds(config)
-
-
-def run_outputs(seeds):
-    run = f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}"
-    return {name.split(".")[0]: [f"{run}/seed{s}/{name}" for s in seeds] for name in RUN_FILES}
-
-
 if VMAP_SEEDS:
 
     rule train:

@@ -368,6 +368,11 @@ $defs:
           directions: {type: integer, minimum: 1}
           steps: {type: integer, minimum: 1}
           min_speed: {type: number}
+          smoke:
+            type: boolean
+            description: >
+              a smoke gate: measures and records the velocities and passes whatever they are, for CI-sized
+              experts that cannot walk; the gate's record and every dataset collected with it say so
   hidden_dims:
     type: array
     minItems: 1

@@ -1,5 +1,5 @@
 # Snakemake profile for a SLURM cluster with GPUs (snakemake-executor-plugin-slurm, in environment.lock):
-#   snakemake --profile workflow/profiles/slurm --configfile config/paper.yaml all
+#   snakemake --profile workflow/profiles/slurm all --configfile config/paper.yaml
 # Edit the partition names (and add slurm_account if your cluster wants one) before the first run.
 # Snakemake runs on the login node and submits one SLURM job per rule instance; the jobs use the same
 # virtual environment (install CUDA jax into it for the GPUs, README "Run on a SLURM cluster").

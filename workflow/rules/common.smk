@@ -1,0 +1,67 @@
+# The helpers the rules share (functions and constants; Snakemake's lint wants them apart from the rules).
+
+
+# Snakemake's report (`snakemake --report ...`)
+TABLE1_CELLS = [cell for cell in CELLS if cell.variant == "default"]  # what Table 1, its claims and profile read
+
+
+def report_item(path, caption, category, item, **labels):
+    """An output marked for Snakemake's report, captioned by workflow/report/<caption>.rst."""
+    return report(path, caption=f"../report/{caption}.rst", category=category, labels={"item": item, **labels})
+
+
+# used by datasets.smk
+def dataset_expert(w):
+    """The gated expert an ant or humanoid maze is collected with; nothing for the others."""
+    kind = C.expert_kind(w.dataset)
+    return [] if kind is None else [f"{RESULTS}/experts/{kind}/gate.json"]
+
+
+# used by experts.smk
+# Measured on a 2-core CPU (README): ant ~180 env steps/s, humanoid ~57 (update every 4, 1024x3 critic).
+EXPERT_CPU_STEPS_PER_S = {"ant": 180, "humanoid": 57}
+
+
+def expert_runtime_min(w):
+    hp = C.expert_hp(config, w.kind)
+    return max(30, int(1.5 * hp["train_steps"] / EXPERT_CPU_STEPS_PER_S[w.kind] / 60))
+
+
+# used by train.smk
+def cell_of(w):
+    return C.Cell(w.method, w.dataset, w.variant, int(w.seed))
+
+
+def train_runtime(w):
+    # Minutes: 12 h per million steps (a generous GPU budget; the paper's 1M-step runs take a few hours on
+    # one GPU), at least 1 h. On 2 CPU cores no limit applies.
+    cell = C.Cell(w.method, w.dataset, w.variant, SEEDS[0] if VMAP_SEEDS else int(w.seed))
+    return max(60, int(12 * 60 * C.resolve(config, cell)["train_steps"] / 1e6))
+
+
+RUN_FILES = ("eval.parquet", "train.parquet", "run.json", "params.msgpack")
+VMAP_SEEDS = config["run"].get("vmap_seeds", False)
+SEEDS = C.job_seeds(config)
+
+
+def run_outputs(seeds):
+    run = f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}"
+    return {name.split(".")[0]: [f"{run}/seed{s}/{name}" for s in seeds] for name in RUN_FILES}
+
+
+# used by figures.smk
+def figure_evals(fig):
+    return lambda w: [f"{RESULTS}/{cell.run_dir}/eval.parquet" for cell in C.figure_cells(config, fig)]
+
+
+FIGURE_LABELS = {"fig1": "Fig. 1", "fig3": "Fig. 3", "fig4": "Fig. 4", "fig5": "Fig. 5", "fig6": "Fig. 6"}
+
+
+def figure_outputs(fig):
+    """The PNG (in the report, first: the scripts take their output prefix from it) and the PDF."""
+    return dict(png=report_item(f"{FIGS}/{fig}.png", fig, "Figures", FIGURE_LABELS[fig]), pdf=f"{FIGS}/{fig}.pdf")
+
+
+# used by analysis.smk
+def analysis_path(cell):
+    return f"{RESULTS}/analysis/{cell.method}/{cell.dataset}/{cell.variant}/seed{cell.seed}/section3.csv"
