@@ -21,6 +21,8 @@ import jsonschema
 import numpy as np
 import yaml
 
+from cgcivl.io import span
+
 REPO_ROOT = Path(__file__).resolve().parent.parent
 CONFIG_DIR = REPO_ROOT / "config"
 SCHEMA_PATH = REPO_ROOT / "workflow" / "schemas" / "config.schema.yaml"
@@ -352,11 +354,6 @@ def all_cells(cfg: dict) -> list[Cell]:
     return list(out)
 
 
-def _span(values, fmt="{:,}") -> str:
-    values = sorted(set(values))
-    return fmt.format(values[0]) if len(values) == 1 else f"{fmt.format(values[0])}-{fmt.format(values[-1])}"
-
-
 def describe(cfg: dict, cells_: list[Cell]) -> str:
     """What a set of runs is, in one line for a report caption: the scale, how many methods, datasets and
     seeds, the gradient steps and evaluation episodes (their range where cells differ), and a run's number."""
@@ -371,8 +368,9 @@ def describe(cfg: dict, cells_: list[Cell]) -> str:
     return (f"{cfg['name']} scale: {count('method', 'method')}, {count('dataset', 'dataset')}, "
             f"{count('variant', 'variant')}, seed{'s' if len(seeds) != 1 else ''} {', '.join(map(str, seeds))} "
             f"({len(cells_)} run{'s' if len(cells_) != 1 else ''}); "
-            f"{_span(hp['train_steps'] for hp in hps)} gradient steps, batch {_span(hp['batch_size'] for hp in hps)}, "
-            f"{_span(hp['eval_episodes'] for hp in hps)} episodes per task on tasks "
+            f"{span((hp['train_steps'] for hp in hps), '{:,}')} gradient steps, "
+            f"batch {span(hp['batch_size'] for hp in hps)}, "
+            f"{span(hp['eval_episodes'] for hp in hps)} episodes per task on tasks "
             f"{', '.join(map(str, cfg['eval']['tasks']))}; a run's number is the mean of its last "
             f"{cfg['eval']['final_evals']} evaluation{'s' if cfg['eval']['final_evals'] != 1 else ''}")
 

@@ -141,3 +141,9 @@ def markdown_table(header, rows) -> list[str]:
             raise ValueError(f"markdown table row has {len(cells)} cells, the header {len(header)}: {cells}")
         lines.append("| " + " | ".join(cells) + " |")
     return lines
+
+
+def span(values, fmt: str = "{}") -> str:
+    """The range of `values` for a caption: '128' where all are equal, else '64-256' (each by `fmt`)."""
+    values = sorted(set(values))
+    return fmt.format(values[0]) if len(values) == 1 else f"{fmt.format(values[0])}-{fmt.format(values[-1])}"

@@ -6,7 +6,7 @@ import pytest
 
 from cgcivl import io
 from cgcivl.report.provenance import write_provenance, write_run_rows
-from cgcivl.report.table1 import write_table1
+from cgcivl.report.table1 import default_runs, write_table1
 from cgcivl.results import final_success, learning_curves, load_evals
 
 
@@ -47,7 +47,7 @@ def test_table_means_stds_paper_and_not_run(tmp_path):
     paths = [synthetic_run(tmp_path, "gcivl", ds, 0, {10: [1, 1, 0.5, 0, 0]}),   # 50%
              synthetic_run(tmp_path, "gcivl", ds, 1, {10: [1, 1, 1, 0, 0]}),     # 60%
              synthetic_run(tmp_path, "gcivl", ds, 2, {10: [1, 1, 1, 1, 0]}, variant="nohf")]  # not Table 1
-    frame = write_table1(paths, final_evals=1, out_prefix=tmp_path / "out" / "table1", title="t")
+    frame = write_table1(default_runs(paths, 1), out_prefix=tmp_path / "out" / "table1", title="t")
     row = frame[(frame.dataset == ds) & (frame.method == "gcivl")].iloc[0]
     assert row.n_seeds == 2 and row.status == "run"
     assert row.success_mean == pytest.approx(55.0) and row.success_std == pytest.approx(5.0)
@@ -70,7 +70,7 @@ def test_bold_within_95_percent_of_the_row_best(tmp_path):
     ds = "pointmaze-large-stitch-v0"
     rates = {"gcivl": 0.5, "hiql": 0.48, "qrl": 0.47, "gcbc": 0.0}  # best 50: 48 >= 47.5 is bold, 47 is not
     paths = [synthetic_run(tmp_path, m, ds, 0, {10: [r] * 5}) for m, r in rates.items()]
-    frame = write_table1(paths, final_evals=1, out_prefix=tmp_path / "t1", title="t")
+    frame = write_table1(default_runs(paths, 1), out_prefix=tmp_path / "t1", title="t")
     bold = frame[(frame.dataset == ds)].set_index("method")["bold"]
     assert bold["gcivl"] and bold["hiql"] and not bold["qrl"] and not bold["gcbc"]
     assert not bold["cgcivl"]  # not run: never bold
@@ -80,7 +80,7 @@ def test_bold_within_95_percent_of_the_row_best(tmp_path):
 
 def test_all_zero_row_has_no_bold(tmp_path):
     paths = [synthetic_run(tmp_path, m, "cube-quadruple-play-v0", 0, {10: [0] * 5}) for m in ("gcivl", "hiql")]
-    frame = write_table1(paths, final_evals=1, out_prefix=tmp_path / "t1", title="t")
+    frame = write_table1(default_runs(paths, 1), out_prefix=tmp_path / "t1", title="t")
     assert not frame.bold.any()
 
 
@@ -89,7 +89,7 @@ def test_group_average_only_when_every_dataset_ran(tmp_path):
     rates = [0.2, 0.4, 0.9]
     paths = [synthetic_run(tmp_path, "gcivl", ds, 0, {10: [r] * 5}) for ds, r in zip(navigate, rates)]
     paths += [synthetic_run(tmp_path, "hiql", navigate[0], 0, {10: [1.0] * 5})]
-    frame = write_table1(paths, final_evals=1, out_prefix=tmp_path / "t1", title="t")
+    frame = write_table1(default_runs(paths, 1), out_prefix=tmp_path / "t1", title="t")
     avg = frame[(frame.row == "average") & (frame.env == "pointmaze") & (frame.dataset_type == "navigate")]
     avg = avg.set_index("method")
     assert avg.loc["gcivl", "success_mean"] == pytest.approx(50.0) and avg.loc["gcivl", "status"] == "run"
@@ -102,7 +102,7 @@ def test_group_average_only_when_every_dataset_ran(tmp_path):
 def test_iqm_table_per_method(tmp_path):
     paths = [synthetic_run(tmp_path, "gcivl", "pointmaze-medium-navigate-v0", s, {10: [r] * 5})
              for s, r in enumerate([0.0, 0.2, 0.4, 1.0])]
-    write_table1(paths, final_evals=1, out_prefix=tmp_path / "t1", title="t")
+    write_table1(default_runs(paths, 1), out_prefix=tmp_path / "t1", title="t")
     table = pd.read_csv(tmp_path / "t1_iqm.csv").set_index("method")
     assert table.loc["gcivl", "iqm"] == pytest.approx(30.0)  # middle two of 0, 20, 40, 100
     assert table.loc["gcivl", "n_runs"] == 4 and table.loc["hiql", "n_runs"] == 0
@@ -157,7 +157,7 @@ def test_orderings_compare_ours_with_the_paper(tmp_path):
     ds = "pointmaze-large-stitch-v0"  # paper: CGCIVL 98 > QRL 84 > HIQL 13 > GCIVL 12
     ours = {"cgcivl": [1, 1, 1, 0, 0], "qrl": [1, 1, 1, 1, 0], "hiql": [1, 0, 0, 0, 0], "gcivl": [1, 0, 0, 0, 0]}
     paths = [synthetic_run(tmp_path, m, ds, 0, {10: r}) for m, r in ours.items()]
-    frame = write_table1(paths, final_evals=1, out_prefix=tmp_path / "t1", title="t")
+    frame = write_table1(default_runs(paths, 1), out_prefix=tmp_path / "t1", title="t")
     from cgcivl.report.table1 import orderings
     row = orderings(frame).set_index("dataset").loc[ds]
     assert row.paper_order == "CGCIVL > QRL > HIQL > GCIVL"
@@ -180,7 +180,7 @@ def test_claims_probability_of_improvement_per_row_group_and_all(tmp_path):
             paths.append(synthetic_run(tmp_path, "qrl", dataset, seed, {10: [0.1 * seed] * 5}))
         # against GCIVL on one row only, with the same scores: exactly one half, no clear difference
         paths.append(synthetic_run(tmp_path, "gcivl", stitch[0], seed, {10: [0.8 + 0.1 * seed] * 5}))
-    frame = write_claims(paths, final_evals=1, out_prefix=tmp_path / "claims", title="t")
+    frame = write_claims(default_runs(paths, 1), out_prefix=tmp_path / "claims", title="t")
     by = frame.set_index(["baseline", "scope"])
     qrl = by.loc["qrl"]
     assert list(qrl.index) == stitch + ["pointmaze stitch", "all rows"]

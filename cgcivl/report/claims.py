@@ -14,7 +14,7 @@ import pandas as pd
 
 from cgcivl import io
 from cgcivl.report.stats import probability_of_improvement
-from cgcivl.report.table1 import METHOD_LABELS, METHODS, default_runs, paper_table, split_name
+from cgcivl.report.table1 import METHOD_LABELS, METHODS, paper_table, split_name
 
 CLAIMANT = "cgcivl"
 SCOPE_ORDER = {"dataset": 0, "group": 1, "all": 2}
@@ -48,11 +48,11 @@ def claims_frame(runs: pd.DataFrame, reps: int = 2000) -> pd.DataFrame:
     rows = []
     for baseline in [m for m in METHODS if m != CLAIMANT]:
         pair = runs[runs["method"].isin([CLAIMANT, baseline])]
+        scores = {key: cell["success"].to_numpy() for key, cell in pair.groupby(["method", "dataset"])}
         both = pair.groupby("dataset")["method"].nunique()
         datasets = sorted(both.index[both == 2], key=lambda d: (paper_order + [d]).index(d))
         for kind, name, members in _scopes(datasets):
-            strata = {m: [pair.loc[(pair.method == m) & (pair.dataset == d), "success"].to_numpy() for d in members]
-                      for m in (CLAIMANT, baseline)}
+            strata = {m: [scores[m, d] for d in members] for m in (CLAIMANT, baseline)}
             point, low, high = probability_of_improvement(strata[CLAIMANT], strata[baseline], reps=reps)
             rows.append({"scope_kind": kind, "scope": name, "n_datasets": len(members), "baseline": baseline,
                          "cgcivl_runs": sum(map(len, strata[CLAIMANT])),
@@ -83,14 +83,13 @@ def to_markdown(frame: pd.DataFrame, title: str) -> str:
             else "not run" for b in baselines])
     lines += io.markdown_table(["Scope"] + [f"vs {METHOD_LABELS[b]}" for b in baselines], body)
     runs = frame[frame.scope_kind == "dataset"]
-    span = lambda s: str(s.min()) if s.min() == s.max() else f"{s.min()}-{s.max()}"  # noqa: E731
-    lines += ["", f"Runs per dataset: CGCIVL {span(runs.cgcivl_runs)}, baselines {span(runs.baseline_runs)}."]
+    lines += ["", f"Runs per dataset: CGCIVL {io.span(runs.cgcivl_runs)}, baselines {io.span(runs.baseline_runs)}."]
     return "\n".join(lines) + "\n"
 
 
-def write_claims(eval_paths, final_evals: int, out_prefix, title: str) -> pd.DataFrame:
-    """`<out_prefix>.csv` and `.md`, each written atomically."""
-    frame = claims_frame(default_runs(eval_paths, final_evals))
+def write_claims(runs: pd.DataFrame, out_prefix, title: str) -> pd.DataFrame:
+    """`<out_prefix>.csv` and `.md` from `default_runs`, each written atomically."""
+    frame = claims_frame(runs)
     out_prefix = Path(out_prefix)
     with io.atomic_path(out_prefix.with_suffix(".csv")) as tmp:
         frame.to_csv(tmp, index=False, float_format="%.4f")

@@ -58,15 +58,11 @@ def _panels(n: int, width: float = 4.2, height: float = 3.5, sharey: bool = True
     return fig, axes[0]
 
 
-def _seeds(n: int) -> str:
-    return f"{n} seed{'s' if n != 1 else ''}"
-
-
 def _spread(seeds_per_point: pd.Series, band: str = "95% CI over seeds", per: str = "point") -> str:
     """What a figure's shading is, from the number of seeds behind each plotted point: no interval is
     claimed where a point has a single seed (nothing to resample)."""
     low, high = int(seeds_per_point.min()), int(seeds_per_point.max())
-    seeds = _seeds(low) if low == high else f"{low}-{high} seeds"
+    seeds = f"{io.span({low, high})} seed{'s' if high != 1 else ''}"
     if high < 2:
         return f"{seeds} per {per}, no interval"
     if low < 2:

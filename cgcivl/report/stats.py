@@ -48,14 +48,9 @@ def stratified_bootstrap_ci(strata, statistic=iqm, reps: int = 2000, level: floa
                             seed: int = 0) -> tuple[float, float]:
     """Percentile interval of `statistic` over `reps` resamples that draw, within each stratum (a
     dataset's runs), as many runs as it has, with replacement; the strata themselves are kept."""
-    strata = [s for s in (np.asarray(s, np.float64).ravel() for s in strata) if len(s)]
-    if not strata:
-        raise ValueError("stratified_bootstrap_ci needs at least one non-empty stratum")
-    rng = np.random.default_rng(seed)
-    samples = np.empty(reps)
-    for r in range(reps):
-        samples[r] = statistic(np.concatenate([s[rng.integers(0, len(s), len(s))] for s in strata]))
-    lo, hi = _percentiles(samples, level)
+    strata = _arrays(strata, "stratified_bootstrap_ci")
+    pooled = np.concatenate(_resample(np.random.default_rng(seed), strata, reps), axis=1)  # (reps, runs)
+    lo, hi = _percentiles(np.array([statistic(sample) for sample in pooled]), level)
     return float(lo), float(hi)
 
 

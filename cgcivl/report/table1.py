@@ -83,9 +83,10 @@ def average_rows(frame: pd.DataFrame) -> pd.DataFrame:
     return avg
 
 
-def table1_frame(eval_paths, final_evals: int) -> pd.DataFrame:
-    """Tidy Table 1: dataset rows and group averages, in the paper's order (success in percent)."""
-    frame = dataset_rows(default_runs(eval_paths, final_evals))
+def table1_frame(runs: pd.DataFrame) -> pd.DataFrame:
+    """Tidy Table 1 of `default_runs`: dataset rows and group averages, in the paper's order (success in
+    percent)."""
+    frame = dataset_rows(runs)
     frame = pd.concat([frame, average_rows(frame)], ignore_index=True)
     group_order = {g: i for i, g in enumerate(dict.fromkeys(zip(frame["env"], frame["dataset_type"])))}
     dataset_order = {d: i for i, d in enumerate(dict.fromkeys(paper_table()["dataset"]))}
@@ -125,9 +126,8 @@ def orderings(frame: pd.DataFrame, methods=ORDERED_METHODS) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def iqm_frame(eval_paths, final_evals: int, reps: int = 2000) -> pd.DataFrame:
-    """Per method: IQM of all its default runs (percent) and a 95% stratified-bootstrap interval."""
-    runs = default_runs(eval_paths, final_evals)
+def iqm_frame(runs: pd.DataFrame, reps: int = 2000) -> pd.DataFrame:
+    """Per method: IQM of all its `default_runs` (percent) and a 95% stratified-bootstrap interval."""
     rows = []
     for method in METHODS:
         mine = runs[runs["method"] == method]
@@ -226,10 +226,10 @@ def to_latex(frame: pd.DataFrame) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write_table1(eval_paths, final_evals: int, out_prefix, title: str) -> pd.DataFrame:
-    """table1.{csv,md,tex} and table1_iqm.csv beside them, each written atomically."""
-    frame = table1_frame(eval_paths, final_evals)
-    iqm_table = iqm_frame(eval_paths, final_evals)
+def write_table1(runs: pd.DataFrame, out_prefix, title: str) -> pd.DataFrame:
+    """table1.{csv,md,tex} and table1_iqm.csv beside them from `default_runs`, each written atomically."""
+    frame = table1_frame(runs)
+    iqm_table = iqm_frame(runs)
     out_prefix = Path(out_prefix)
     with io.atomic_path(out_prefix.with_suffix(".csv")) as tmp:
         frame.to_csv(tmp, index=False, float_format="%.4f")

@@ -2,9 +2,10 @@
 from pathlib import Path
 
 from cgcivl.report.claims import write_claims
-from cgcivl.report.table1 import write_table1
+from cgcivl.report.table1 import default_runs, write_table1
 
 out, p = snakemake.output, snakemake.params  # noqa: F821
-write_table1(snakemake.input.evals, p.final_evals, Path(out.md).with_suffix(""), p.title)  # noqa: F821
-write_claims(snakemake.input.evals, p.final_evals, Path(out.claims_md).with_suffix(""),  # noqa: F821
-             f"CGCIVL against each baseline ({p.scale} scale)")
+# The runs are read once, for both tables.
+runs = default_runs(snakemake.input.evals, p.final_evals)  # noqa: F821
+write_table1(runs, Path(out.md).with_suffix(""), p.title)
+write_claims(runs, Path(out.claims_md).with_suffix(""), f"CGCIVL against each baseline ({p.scale} scale)")
