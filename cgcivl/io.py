@@ -1,18 +1,22 @@
 """Atomic file writes and run provenance.
 
 Nothing half-written is ever taken for a result: every output is written to a temporary file in the same
-directory and renamed into place, so a killed job leaves either the old file or none.
+directory and renamed into place, so a killed job leaves either the old file or none (and at most a
+`<name>.tmp-<pid>` beside it, removed by the next write of that file).
 """
 from __future__ import annotations
 
 import contextlib
 import datetime
+import errno
+import glob
 import hashlib
 import importlib.metadata
 import json
 import os
 import platform
 import subprocess
+import time
 from pathlib import Path
 
 import numpy as np
@@ -26,17 +30,40 @@ PACKAGES = (
 )
 
 
+class DiskFullError(OSError):
+    """The device ran out of space (or quota) while an output was written; nothing took its name."""
+
+
+# Crash-recovery tests only (tests/test_workflow.py): seconds to hold each finished temporary file before
+# its rename, so that a kill can be made to land while an output is being written. Unset: no wait.
+HOLD_ENV = "CGCIVL_TEST_HOLD_BEFORE_RENAME"
+
+
 @contextlib.contextmanager
 def atomic_path(path: str | os.PathLike):
-    """Yield a temporary path next to `path`; rename it onto `path` only if the block succeeds."""
+    """Yield a temporary path next to `path`; rename it onto `path` only if the block succeeds. A full
+    device raises DiskFullError naming `path`; the previous file there, if any, is untouched."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
+    # A temporary file of `path` left by a writer that was killed: Snakemake gives each output one job, so
+    # any such file is stale (never a result, the rename never came) and goes before the new write.
+    for stale in path.parent.glob(f"{glob.escape(path.name)}.tmp-*"):
+        stale.unlink(missing_ok=True)
     tmp = path.with_name(f"{path.name}.tmp-{os.getpid()}")
     try:
         yield tmp
         with open(tmp, "rb") as f:
             os.fsync(f.fileno())
+        if os.environ.get(HOLD_ENV):
+            time.sleep(float(os.environ[HOLD_ENV]))
         os.replace(tmp, path)
+    except OSError as err:
+        if err.errno not in (errno.ENOSPC, errno.EDQUOT):
+            raise
+        previous = "the previous file is untouched" if path.exists() else "no file was there before"
+        raise DiskFullError(err.errno, f"no space left on the device while writing {path} ({err.strerror}); "
+                                       f"nothing was written under its name and {previous}; free space "
+                                       f"and run again") from err
     finally:
         if tmp.exists():
             tmp.unlink()

@@ -172,6 +172,7 @@ def train_cells(cells: list[Cell], hp: dict, dataset_path, out_dirs, config_hash
     evaluate = hp.get("evaluate", True)  # false: train only (runs that choose settings by value accuracy)
     evaluator = Evaluator(cell0.dataset, hp["eval_episodes"] if evaluate else 1, hp["eval_tasks"])
     env = evaluator.envs[0]
+    fmt.check_sidecar(dataset_path)  # before any step: the file is the one its sidecar describes
     fmt.validate_file(dataset_path, ob_dim=env.observation_space.shape[0], act_dim=env.action_space.shape[0])
     data = sampling.load(dataset_path)
     agent = make_agent(cell0.method, hp, data.actions.shape[1])

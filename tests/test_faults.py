@@ -1,15 +1,19 @@
 """Faults never turn into wrong numbers: kill -9 mid-training or mid-collection, a failed write, divergence."""
+import errno
 import os
+import shutil
 import signal
 import subprocess
 import sys
 import textwrap
 import time
 
+import numpy as np
 import pandas as pd
 import pytest
 
 from cgcivl import io
+from cgcivl.data import format as fmt
 from cgcivl import train as T
 from conftest import REPO
 from test_train import CELL, OUTPUTS, tiny_hp
@@ -85,6 +89,69 @@ def test_failed_write_leaves_neither_file_nor_temp(tmp_path, monkeypatch):
     with pytest.raises(OSError, match="disk full"):
         io.save_parquet(tmp_path / "eval.parquet", pd.DataFrame({"a": [1]}))
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("change", ["flipped byte", "truncated"])
+def test_a_dataset_changed_after_it_was_made_is_refused_before_any_step(tiny_pointmaze, tmp_path, change):
+    src = tiny_pointmaze[0]
+    path, sidecar = tmp_path / src.name, fmt.sidecar_path(tmp_path / src.name)
+    shutil.copy(src, path)
+    shutil.copy(fmt.sidecar_path(src), sidecar)
+    blob = bytearray(path.read_bytes())
+    if change == "flipped byte":
+        blob[len(blob) // 2] ^= 0x01
+    else:
+        del blob[-200:]
+    path.write_bytes(bytes(blob))
+    recorded = sidecar.read_bytes()
+    with pytest.raises(fmt.DatasetError, match=rf"{path}: changed since it was made: sha256 [0-9a-f]{{64}}, "
+                                               rf"its sidecar {sidecar} recorded [0-9a-f]{{64}}"):
+        T.train_cell(CELL, tiny_hp(), path, tmp_path / "run", show_progress=False)
+    assert sidecar.read_bytes() == recorded  # never rewritten to match
+    assert not (tmp_path / "run" / T.CHECKPOINT).exists() and not (tmp_path / "run" / "eval.parquet").exists()
+    # the untouched file passes the same check
+    assert fmt.check_sidecar(src)["files"][src.name]["sha256"] == io.sha256(src)
+
+
+def _small_disk(tmp_path, monkeypatch, kilobytes: int):
+    """A directory on a device with `kilobytes` of space: a real tmpfs where the tests may mount one (root),
+    else a plain directory whose writes fail with ENOSPC once they pass that size."""
+    mount = tmp_path / "small"
+    mount.mkdir()
+    if os.geteuid() == 0 and subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={kilobytes}k", "tmpfs",
+                                             str(mount)], capture_output=True).returncode == 0:
+        return mount, lambda: subprocess.run(["umount", str(mount)], check=True)
+    real_fsync = os.fsync
+
+    def fsync_full(fd):
+        if os.fstat(fd).st_size > kilobytes * 1024:
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+        real_fsync(fd)
+    monkeypatch.setattr(io.os, "fsync", fsync_full)
+    return mount, lambda: None
+
+
+@pytest.mark.parametrize("what", ["dataset", "checkpoint", "parquet"])
+def test_a_full_disk_is_a_clear_error_and_the_previous_file_stays(tmp_path, monkeypatch, what):
+    disk, release = _small_disk(tmp_path, monkeypatch, kilobytes=256)
+    rng = np.random.default_rng(0)
+    small, big = rng.normal(size=(100, 4)), rng.normal(size=(200_000, 4))  # ~3 KB and ~6 MB of floats
+    write, path = {
+        "dataset": (lambda x: io.save_npz(disk / "d.npz", {"observations": x}), disk / "d.npz"),
+        "checkpoint": (lambda x: io.save_bytes(disk / T.CHECKPOINT, x.tobytes()), disk / T.CHECKPOINT),
+        "parquet": (lambda x: io.save_parquet(disk / "eval.parquet", pd.DataFrame(x, columns=list("abcd"))),
+                    disk / "eval.parquet"),
+    }[what]
+    try:
+        write(small)
+        good = path.read_bytes()
+        with pytest.raises(io.DiskFullError, match=rf"no space left on the device while writing {path} .*"
+                                                   r"the previous file is untouched"):
+            write(big)
+        assert path.read_bytes() == good
+        assert sorted(p.name for p in disk.iterdir()) == [path.name]  # no temporary file left
+    finally:
+        release()
 
 
 def test_divergence_stops_with_step_and_loss_and_writes_no_result(tiny_pointmaze, tmp_path):

@@ -5,6 +5,7 @@ The node has no GPUs, so the command line sets the GPU rules' `gpu` resource to 
 profile as shipped (its `cpu` and `gpu` partitions both exist on the test node). Needs root and the
 slurm-wlm and munge packages (.ci/run installs them); skipped, saying so, where they are missing.
 """
+import json
 import os
 import shutil
 import socket
@@ -14,8 +15,9 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
+import yaml
 
-from test_workflow import SNAKEMAKE, TRACKED, REPO
+from test_workflow import REPO, SNAKEMAKE, copy_tracked
 
 pytestmark = pytest.mark.skipif(
     shutil.which("slurmctld") is None or shutil.which("munged") is None or os.geteuid() != 0,
@@ -96,9 +98,7 @@ def local_slurm(tmp_path_factory):
 
 
 def test_slurm_profile_runs_a_restricted_smoke_config(local_slurm, tmp_path):
-    for name in TRACKED:
-        src = REPO / name
-        (shutil.copytree if src.is_dir() else shutil.copy)(src, tmp_path / name)
+    copy_tracked(tmp_path)
     restrict = "restrict={methods: [gcivl], seeds: [0], datasets: [pointmaze-medium-stitch-v0]}"
     cmd = [*SNAKEMAKE, "--profile", "workflow/profiles/slurm", "--configfile", "config/smoke.yaml",
            "--config", restrict, "--set-resources", "train:gpu=0", "expert:gpu=0",
@@ -113,3 +113,42 @@ def test_slurm_profile_runs_a_restricted_smoke_config(local_slurm, tmp_path):
     logs = list((tmp_path / ".snakemake" / "slurm_logs").rglob("*.log"))
     rules = {part for p in logs for part in p.relative_to(tmp_path / ".snakemake" / "slurm_logs").parts[:1]}
     assert rules >= {"rule_dataset", "rule_train", "rule_table1"}, logs
+
+
+def test_a_cancelled_train_job_is_resubmitted_and_resumes_from_its_checkpoint(local_slurm, tmp_path):
+    """Preemption as a cluster user meets it: `scancel` of the running train job after its first
+    checkpoint. The profile's retries submit it again, it resumes from the checkpoint, and its files equal
+    an uninterrupted local run's."""
+    cfg = yaml.safe_load((REPO / "config" / "smoke.yaml").read_text())
+    cfg.update(name="preempt", methods=["gcivl"], datasets=["pointmaze-medium-navigate-v0"], seeds=[0],
+               variants=["default"])
+    cfg.pop("figures")
+    cfg["overrides"]["all"]["train_steps"] = 4000
+    cfg["run"].update(eval_interval=1000, log_interval=250)  # a checkpoint per evaluation
+    roots = {kind: copy_tracked(tmp_path / kind) for kind in ("slurm", "local")}
+    for root in roots.values():
+        (root / "preempt.yaml").write_text(yaml.safe_dump(cfg))
+    run = Path("results/preempt/runs/gcivl/pointmaze-medium-navigate-v0/default/seed0")
+
+    cmd = [*SNAKEMAKE, "--profile", "workflow/profiles/slurm", "--set-resources", "train:gpu=0",
+           "--slurm-status-command", "squeue", "--slurm-init-seconds-before-status-checks", "5",
+           "table1", "--configfile", "preempt.yaml"]
+    proc = subprocess.Popen(cmd, cwd=roots["slurm"], env=local_slurm, stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True)
+    deadline = time.time() + 900
+    while not (roots["slurm"] / run / "checkpoint.msgpack").exists():
+        assert proc.poll() is None and time.time() < deadline, "the train job wrote no checkpoint"
+        time.sleep(0.2)
+    queue = subprocess.run(["squeue", "-h", "-o", "%i %k"], env=local_slurm, capture_output=True, text=True).stdout
+    train_jobs = [line.split()[0] for line in queue.splitlines() if "rule_train" in line]
+    assert len(train_jobs) == 1, queue
+    subprocess.run(["scancel", train_jobs[0]], env=local_slurm, check=True)
+    out, _ = proc.communicate(timeout=1500)
+    assert proc.returncode == 0, out[-5000:]
+
+    record = json.loads((roots["slurm"] / run / "run.json").read_text())
+    assert record["resumed_from_step"] >= 1000, record["resumed_from_step"]  # resumed, not started over
+    subprocess.run([*SNAKEMAKE, "--cores", "2", "table1", "--configfile", "preempt.yaml"], cwd=roots["local"],
+                   check=True, capture_output=True, timeout=1200)
+    for name in ("eval.parquet", "train.parquet", "params.msgpack"):
+        assert (roots["slurm"] / run / name).read_bytes() == (roots["local"] / run / name).read_bytes(), name

@@ -19,13 +19,17 @@ SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 TRACKED = ["Snakefile", "config", "workflow"]
 
 
+def copy_tracked(root: Path) -> Path:
+    """`root` holding the workflow's tracked files, as a fresh clone has them."""
+    root.mkdir(exist_ok=True)
+    for name in TRACKED:
+        (shutil.copytree if (REPO / name).is_dir() else shutil.copy)(REPO / name, root / name)
+    return root
+
+
 @pytest.fixture(scope="module")
 def workdir(tmp_path_factory):
-    root = tmp_path_factory.mktemp("wf")
-    for name in TRACKED:
-        src = REPO / name
-        (shutil.copytree if src.is_dir() else shutil.copy)(src, root / name)
-    return root
+    return copy_tracked(tmp_path_factory.mktemp("wf"))
 
 
 def snakemake(workdir, *args, check=True, timeout=1200):
@@ -192,38 +196,84 @@ def test_expert_gate_decides_whether_an_ant_maze_is_collected(workdir):
     assert sidecar["expert"]["kind"] == "ant" and sidecar["expert"]["gate"]["passed"]
 
 
-def test_kill_9_of_the_workflow_then_rerun_resumes_and_matches(workdir):
-    """Kill the whole Snakemake process group mid-training; `--unlock`, then the same command again: the
-    job resumes from its checkpoint and its Parquet equals an uninterrupted run's (another config name,
-    the same cell)."""
+def recovery_commands() -> list[list[str]]:
+    """README's "If a run was killed" commands, as written."""
+    section = (REPO / "README.md").read_text().split("## If a run was killed", 1)[1].split("\n## ", 1)[0]
+    block = re.search(r"```bash\n(.*?)```", section, re.S).group(1)
+    return [shlex.split(line) for line in block.splitlines() if line.strip()]
+
+
+def _kill_when(cmd, cwd, ready, env, what, timeout=900):
+    """Start `cmd` in a process group of its own, wait until `ready()`, then SIGKILL the whole group."""
     import time
 
-    base = yaml.safe_load((REPO / "config" / "smoke.yaml").read_text())
-    base.update(methods=["gcivl"], datasets=["pointmaze-medium-navigate-v0"], seeds=[0], variants=["default"])
-    base.pop("figures")
-    base["overrides"]["all"]["train_steps"] = 4000
-    base["run"].update(eval_interval=1000, log_interval=250)  # a checkpoint per evaluation: every 1000 steps
-    for name in ("killed", "reference"):
-        (workdir / f"{name}.yaml").write_text(yaml.safe_dump({**base, "name": name}))
-    run = Path("runs/gcivl/pointmaze-medium-navigate-v0/default/seed0")
-    cmd = [*SNAKEMAKE, "--cores", "2", "--configfile", "killed.yaml", "--", "table1"]
-    proc = subprocess.Popen(cmd, cwd=workdir, start_new_session=True, stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL)
-    checkpoint = workdir / "results" / "killed" / run / "checkpoint.msgpack"
-    deadline = time.time() + 600
-    while not checkpoint.exists():
-        assert proc.poll() is None and time.time() < deadline, "no checkpoint before the run ended"
-        time.sleep(0.1)
+    proc = subprocess.Popen(cmd, cwd=cwd, env=env, start_new_session=True, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE)
+    deadline = time.time() + timeout
+    while not ready():
+        if proc.poll() is not None:
+            raise AssertionError(f"{what}: the run ended before the kill ({proc.stderr.read().decode()[-3000:]})")
+        assert time.time() < deadline, f"{what}: not reached in {timeout} s"
+        time.sleep(0.05)
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
-    assert not (workdir / "results" / "killed" / run / "eval.parquet").exists()
-    snakemake(workdir, "--unlock", "--configfile", "killed.yaml")
-    snakemake(workdir, "--cores", "2", "--configfile", "killed.yaml", "--", "table1")
-    snakemake(workdir, "--cores", "2", "--configfile", "reference.yaml", "--", "table1")
-    killed, reference = workdir / "results" / "killed" / run, workdir / "results" / "reference" / run
-    assert json.loads((killed / "run.json").read_text())["resumed_from_step"] >= 1000  # a checkpoint per eval
-    for name in ("eval.parquet", "train.parquet", "params.msgpack"):
-        assert (killed / name).read_bytes() == (reference / name).read_bytes(), name
+
+
+def test_hard_kills_then_readme_recovery_give_an_uninterrupted_runs_files(workdir, tmp_path):
+    """Kill -9 of the whole Snakemake process group while the dataset is written, mid-training, while the
+    run's Parquet is written and while Table 1 is written; after each, README's two recovery commands as
+    written (the config swapped for this test's). The files equal an uninterrupted run's, byte for byte
+    (timings aside), and no partial file is ever under a result's name."""
+    from cgcivl import io
+
+    cfg = yaml.safe_load((REPO / "config" / "smoke.yaml").read_text())
+    cfg.update(name="crash", methods=["gcivl"], datasets=["pointmaze-medium-navigate-v0"], seeds=[0],
+               variants=["default"])
+    cfg.pop("figures")
+    cfg["overrides"]["all"]["train_steps"] = 4000
+    cfg["run"].update(eval_interval=1000, log_interval=250)  # a checkpoint per evaluation
+    reference = copy_tracked(tmp_path / "reference")  # the uninterrupted run, in a copy of its own
+    for root in (workdir, reference):
+        (root / "crash.yaml").write_text(yaml.safe_dump(cfg))
+    unlock, rerun = [[*SNAKEMAKE, *words[1:]] for words in recovery_commands()]
+    unlock, rerun = ([w if w != "config/smoke.yaml" else "crash.yaml" for w in c] for c in (unlock, rerun))
+    assert "--unlock" in unlock and "--rerun-incomplete" in rerun
+    first = [w for w in rerun if w != "--rerun-incomplete"]  # the command that gets killed
+
+    snakemake(reference, *first[len(SNAKEMAKE):])
+    results, figs = Path("results/crash"), Path("paper_figs/crash")
+    data = results / "datasets" / "pointmaze-medium-navigate-v0.npz"
+    run = results / "runs/gcivl/pointmaze-medium-navigate-v0/default/seed0"
+    temp = lambda path: list((workdir / path).parent.glob(f"{path.name}.tmp-*"))  # noqa: E731
+    env = {**os.environ, io.HOLD_ENV: "2"}  # each finished temporary file waits 2 s for its rename
+    kills = [
+        ("while the dataset is written", lambda: temp(data)),
+        ("mid-training", lambda: (workdir / run / "checkpoint.msgpack").exists()),
+        ("while the run's Parquet is written", lambda: temp(run / "eval.parquet")),
+        ("while Table 1 is written", lambda: temp(figs / "table1.csv")),
+    ]
+    same = [data, data.with_name(data.name.replace(".npz", "-val.npz")), run / "eval.parquet",
+            run / "train.parquet", run / "params.msgpack", figs / "table1.csv", figs / "table1.md",
+            figs / "table1.tex", figs / "table1_claims.csv"]
+    command = first
+    for what, ready in kills:
+        _kill_when(command, workdir, ready, env, what)
+        for path in same:  # a file under a result's name is whole: the uninterrupted run's bytes
+            if (workdir / path).exists():
+                assert (workdir / path).read_bytes() == (reference / path).read_bytes(), (what, path)
+        if command is first:  # what a user meets: the same command again stops at the lock
+            locked = snakemake(workdir, *command[len(SNAKEMAKE):], check=False)
+            assert locked.returncode != 0 and "cannot be locked" in locked.stdout + locked.stderr
+        snakemake(workdir, *unlock[len(SNAKEMAKE):])
+        command = rerun
+    snakemake(workdir, *rerun[len(SNAKEMAKE):])
+
+    assert not (workdir / run / "checkpoint.msgpack").exists()  # complete: the checkpoint is gone
+    assert json.loads((workdir / run / "run.json").read_text())["resumed_from_step"] >= 1000
+    for path in same:
+        assert (workdir / path).read_bytes() == (reference / path).read_bytes(), path
+    leftovers = [p for root in (results, figs) for p in (workdir / root).rglob("*.tmp-*")]
+    assert not leftovers, leftovers
 
 
 def test_changing_one_hyperparameter_reruns_only_its_cells(workdir):

@@ -7,6 +7,7 @@ observation before step t and the action taken there.
 """
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -98,6 +99,32 @@ def validate_file(path, **expect) -> None:
     except Exception as err:  # a truncated zip raises many kinds of errors
         raise DatasetError(f"{path}: cannot be read as .npz ({err})") from err
     validate_arrays(arrays, source=str(path), **expect)
+
+
+def sidecar_path(path) -> Path:
+    """The JSON sidecar a dataset's training file was written with (`<file>.json`); it also lists the
+    validation file."""
+    path = Path(path)
+    return path.with_name(path.name.replace("-val.npz", ".npz") + ".json")
+
+
+def check_sidecar(path) -> dict | None:
+    """`path`'s bytes against the sha256 its sidecar recorded when the file was made: a file changed since
+    (a flipped byte, a truncation, a copy over it) raises DatasetError naming the file and both hashes. The
+    sidecar is only read, never rewritten. Returns the sidecar; None where there is none (a file made
+    outside this pipeline)."""
+    path, sidecar = Path(path), sidecar_path(path)
+    if not sidecar.exists():
+        return None
+    record = json.loads(sidecar.read_text())
+    expected = record.get("files", {}).get(path.name, {}).get("sha256")
+    if expected is None:
+        raise DatasetError(f"{path}: its sidecar {sidecar} records no sha256 for it")
+    actual = io.sha256(path)
+    if actual != expected:
+        raise DatasetError(f"{path}: changed since it was made: sha256 {actual}, its sidecar {sidecar} "
+                           f"recorded {expected}; delete the file and its sidecar to generate it again")
+    return record
 
 
 def expectations(protocol: dict, env=None, split: str = "train") -> dict:
