@@ -308,7 +308,8 @@ def test_readme_commands_dry_run_as_written(workdir, words):
         pytest.skip("a report of finished runs: built and checked by test_smoke_workflow_end_to_end")
     proc = snakemake(workdir, "-n", *words[1:], check=False)
     assert proc.returncode == 0, f"{' '.join(words)}:\n{proc.stdout[-2000:]}\n{proc.stderr[-3000:]}"
-    assert "This was a dry-run" in proc.stdout or "Nothing to be done" in proc.stdout
+    done = ["Unlocked working directory."] if "--unlock" in words else ["This was a dry-run", "Nothing to be done"]
+    assert any(text in proc.stdout + proc.stderr for text in done), proc.stdout[-2000:]
 
 
 def targets_after_configfile(command: str) -> list[str]:
