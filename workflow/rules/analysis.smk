@@ -77,7 +77,5 @@ rule section3_report:
         mem_mb=2000,
         runtime=10,
         gpu=0,
-    run:
-        from cgcivl.report.section3 import write_section3_report
-
-        write_section3_report(input.summaries, Path(output.csv).with_suffix(""), params.title)
+    script:
+        "../scripts/section3.py"

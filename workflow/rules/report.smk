@@ -67,8 +67,6 @@ rule run_rows:
         mem_mb=1000,
         runtime=5,
         gpu=0,
-    run:
-        from cgcivl.report.provenance import write_run_rows
-
-        write_run_rows(input.eval, params.final_evals, output[0])
+    script:
+        "../scripts/run_rows.py"
 
