@@ -55,6 +55,7 @@ rule all:
         expand(f"{FIGS}/{{fig}}.{{ext}}", fig=FIGURE_RULES, ext=["png", "pdf"]),
         f"{FIGS}/runs.csv",
         f"{FIGS}/provenance.json",
+        f"{FIGS}/reproduction_tables.md",
         [f"{FIGS}/section3.md"] if C.report_cells(config) else [],
         [f"{FIGS}/{cell.run_dir}.csv" for cell in CELLS] if config["report"]["run_rows"] else [],
 

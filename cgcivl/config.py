@@ -176,6 +176,10 @@ def check_semantics(cfg: dict) -> None:
             if unknown:
                 raise ConfigError(f"named_variants.{name}.overrides: {unknown} are not hyperparameters of "
                                   f"{method}; allowed: {sorted(defaults[method])}")
+    previous = cfg.get("report", {}).get("previous")
+    if previous and not Path(previous["table1"]).is_file():  # relative to Snakemake's working directory
+        raise ConfigError(f"report.previous.table1: {previous['table1']!r} is not a file here ({Path.cwd()}); "
+                          f"allowed: a path from the repository root to a committed table1.csv")
     for variant in cfg["variants"]:
         applies = parse_variant(variant, cfg)[0]
         if not applies & set(cfg["methods"]):

@@ -16,13 +16,15 @@ import yaml
 from conftest import REPO
 
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
-TRACKED = ["Snakefile", "config", "workflow"]
+# What the workflow reads from a clone (the default config's report.previous included).
+TRACKED = ["Snakefile", "config", "workflow", "paper_figs/default/before-fix"]
 
 
 def copy_tracked(root: Path) -> Path:
     """`root` holding the workflow's tracked files, as a fresh clone has them."""
     root.mkdir(exist_ok=True)
     for name in TRACKED:
+        (root / name).parent.mkdir(parents=True, exist_ok=True)
         (shutil.copytree if (REPO / name).is_dir() else shutil.copy)(REPO / name, root / name)
     return root
 
@@ -66,7 +68,7 @@ def test_dry_run_with_every_config(workdir, configfile):
 def test_long_scale_plans_its_row_curves_value_analysis_and_per_run_rows(workdir):
     out = snakemake(workdir, "-n", "--cores", "2", "all", "--configfile", "config/long.yaml").stdout
     for job, count in (("train", 12), ("run_rows", 12), ("curves", 1), ("value_analysis", 4),
-                       ("section3_report", 1), ("table1", 1)):
+                       ("section3_report", 1), ("table1", 1), ("reproduction", 1)):
         assert re.search(rf"^{job}\s+{count}$", out, re.M), job
     assert "paper_figs/long/runs/cgcivl/pointmaze-large-stitch-v0/default/seed2.csv" in out
 
@@ -116,13 +118,19 @@ def test_smoke_workflow_end_to_end(workdir):
     assert claims.probability.between(0, 1).all() and (claims.ci_low <= claims.ci_high).all()
     profile = pd.read_csv(figs / "performance_profile.csv")
     assert set(profile.method) == set(claims.baseline) | {"cgcivl"} and (profile.n_runs == 4).all()
+    cited = (figs / "reproduction_tables.md").read_text()  # what REPRODUCTION.md cites, rendered
+    for section in ("Table 1, the paper beside", "Orderings per row", "Learning curves", "Fig. 1", "Fig. 4",
+                    "Fig. 5", "Fig. 6"):
+        assert f"## {section}" in cited, section
+    table1_rows = [line for line in (figs / "table1.md").read_text().splitlines() if "medium-stitch" in line]
+    assert table1_rows and all(line in cited for line in table1_rows)  # the same cells as table1.md
 
     # Snakemake's report of the run: one page holding Table 1, the claims and every figure.
     snakemake(workdir, "--report", "paper_figs/smoke/report.html", "--configfile", "config/smoke.yaml")
     items = report_items(figs / "report.html")
     expected = [f"{name}.png" for name in ("fig1", "fig3", "fig4", "fig5", "fig6", "curves", "performance_profile")]
     expected += ["table1.md", "table1.csv", "table1.tex", "table1_iqm.csv", "table1_claims.md", "runs.csv",
-                 "provenance.json", "curves.csv"]
+                 "provenance.json", "curves.csv", "reproduction_tables.md"]
     for name in expected:  # the report names each item by its file name
         assert name in items, f"{name} is not in the report ({sorted(items)})"
         assert "smoke scale" in items[name]["caption"], name

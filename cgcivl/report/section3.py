@@ -23,22 +23,29 @@ def _markdown(frame: pd.DataFrame, columns: dict) -> str:
     return "\n".join(io.markdown_table(shown.columns, rows)) + "\n"
 
 
+SECTION3_NOTE = ("Values of each run at its last step on the dataset's Section 3 pairs (V*: the truth from the "
+                 "pairs' shortest paths; error = V - V*; below floor: the share more than the analysis's margin "
+                 "below -1/(1-gamma)).")
+RANKING_NOTE = ("Ranking: per source, are all unconnected goals valued below all connected ones, and the share of "
+                "(connected, unconnected) goal pairs ordered correctly.")
+
+
+def tables_md(frame: pd.DataFrame) -> str:
+    """The per-class table, then the ranking table, of the runs' summaries in `frame`."""
+    classes = frame[frame.pair_class != "ranking"].rename(columns={"pair_class": "class"})
+    ranks = frame[frame.pair_class == "ranking"]
+    return (f"{SECTION3_NOTE}\n\n" + _markdown(classes, {"class": "class", **CLASS_COLUMNS})
+            + f"\n\n{RANKING_NOTE}\n\n" + _markdown(ranks, RANK_COLUMNS))
+
+
 def write_section3_report(summary_paths, out_prefix, title: str) -> pd.DataFrame:
     """`<out_prefix>.csv` and `.md` from the runs' section3.csv files, each written atomically."""
     if not summary_paths:
         raise ValueError("section3 report: no runs to report (analysis.report_seeds selects none)")
     frame = pd.concat([pd.read_csv(p) for p in summary_paths], ignore_index=True)
-    classes = frame[frame.pair_class != "ranking"].rename(columns={"pair_class": "class"})
-    ranks = frame[frame.pair_class == "ranking"]
-    md = (f"# {title}\n\nValues of each run at its last step on the dataset's Section 3 pairs (V*: the truth "
-          f"from the pairs' shortest paths; error = V - V*; below floor: the share more than the analysis's "
-          f"margin below -1/(1-gamma)).\n\n"
-          + _markdown(classes, {"class": "class", **CLASS_COLUMNS})
-          + "\n\nRanking: per source, are all unconnected goals valued below all connected ones, and the share of "
-            "(connected, unconnected) goal pairs ordered correctly.\n\n" + _markdown(ranks, RANK_COLUMNS))
     out_prefix = Path(out_prefix)
     with io.atomic_path(out_prefix.with_suffix(".csv")) as tmp:
         frame.to_csv(tmp, index=False, float_format="%.5g")
     with io.atomic_path(out_prefix.with_suffix(".md")) as tmp:
-        Path(tmp).write_text(md)
+        Path(tmp).write_text(f"# {title}\n\n" + tables_md(frame))
     return frame

@@ -162,36 +162,52 @@ def _label(row) -> str:
     return "average performance" if row.row == "average" else row.dataset
 
 
-def to_markdown(frame: pd.DataFrame, iqm_table: pd.DataFrame, title: str) -> str:
-    lines = [f"# {title}", "",
-             "Success rate (%) over OGBench's five evaluation tasks: ours as mean ± std over seeds, then "
-             "(paper mean ± std, ours − paper). **Bold**: within 95% of the row's best among the cells run "
-             "here. Average rows: mean over the group's datasets (paper's average in brackets), only where "
-             "every dataset of the group ran. Cells this config did not run say so.", ""]
+TABLE_NOTE = ("Success rate (%) over OGBench's five evaluation tasks: ours as mean ± std over seeds, then "
+              "(paper mean ± std, ours − paper). **Bold**: within 95% of the row's best among the cells run "
+              "here. Average rows: mean over the group's datasets (paper's average in brackets), only where "
+              "every dataset of the group ran. Cells this config did not run say so.")
+IQM_NOTE = ("Interquartile mean of the runs' final success (%) per method, over every dataset it ran here, "
+            "with a 95% stratified-bootstrap interval (2000 resamples of seeds within datasets).")
+ORDERINGS_NOTE = ("CGCIVL, GCIVL, HIQL and QRL by mean success per dataset (ties: equal to one decimal), and "
+                  "whether CGCIVL beats each of the others, in the paper and here.")
+
+
+def table_lines(frame: pd.DataFrame) -> list[str]:
+    """Table 1 as Markdown rows (the paper beside each cell), then the count of runs."""
     body = []
     for _, rows in frame.groupby(["env", "dataset_type", "dataset"], sort=False):
         cells = {r.method: _cell_md(r) for r in rows.itertuples()}
         first = next(rows.itertuples())
         body.append([first.env, first.dataset_type, _label(first)] + [cells[m] for m in METHODS])
-    lines += io.markdown_table(["Environment", "Type", "Dataset"] + [METHOD_LABELS[m] for m in METHODS], body)
+    lines = io.markdown_table(["Environment", "Type", "Dataset"] + [METHOD_LABELS[m] for m in METHODS], body)
     seeds = frame.loc[(frame.status == "run") & (frame.row == "dataset"), "n_seeds"]
-    lines += ["", f"Runs: {int(seeds.sum())} over {len(seeds)} cells.", "",
-              "## Aggregate over all runs", "",
-              "Interquartile mean of the runs' final success (%) per method, over every dataset it ran here, "
-              "with a 95% stratified-bootstrap interval (2000 resamples of seeds within datasets).", ""]
-    lines += io.markdown_table(["Method", "Runs", "Datasets", "IQM", "95% interval", "Mean"], [
+    return lines + ["", f"Runs: {int(seeds.sum())} over {len(seeds)} cells."]
+
+
+def iqm_lines(iqm_table: pd.DataFrame) -> list[str]:
+    return io.markdown_table(["Method", "Runs", "Datasets", "IQM", "95% interval", "Mean"], [
         [METHOD_LABELS[r.method], 0, 0, "not run", "", ""] if r.n_runs == 0 else
         [METHOD_LABELS[r.method], r.n_runs, r.n_datasets, f"{r.iqm:.1f}", f"[{r.ci_low:.1f}, {r.ci_high:.1f}]",
          f"{r.mean:.1f}"] for r in iqm_table.itertuples()])
+
+
+def orderings_lines(frame: pd.DataFrame) -> list[str]:
+    """The orderings table; no lines where no dataset ran all of ORDERED_METHODS."""
     order = orderings(frame)
-    if len(order):
-        lines += ["", "## Orderings", "",
-                  "CGCIVL, GCIVL, HIQL and QRL by mean success per dataset (ties: equal to one decimal), and "
-                  "whether CGCIVL beats each of the others, in the paper and here.", ""]
-        lines += io.markdown_table(
-            ["Dataset", "Paper", "Ours", "Same order", "CGCIVL > GCIVL", "CGCIVL > HIQL", "CGCIVL > QRL"],
-            [[r.dataset, r.paper_order, r.our_order, "yes" if r.same_order else "no", r.cgcivl_beats_gcivl,
-              r.cgcivl_beats_hiql, r.cgcivl_beats_qrl] for r in order.itertuples()])
+    if not len(order):
+        return []
+    return io.markdown_table(
+        ["Dataset", "Paper", "Ours", "Same order", "CGCIVL > GCIVL", "CGCIVL > HIQL", "CGCIVL > QRL"],
+        [[r.dataset, r.paper_order, r.our_order, "yes" if r.same_order else "no", r.cgcivl_beats_gcivl,
+          r.cgcivl_beats_hiql, r.cgcivl_beats_qrl] for r in order.itertuples()])
+
+
+def to_markdown(frame: pd.DataFrame, iqm_table: pd.DataFrame, title: str) -> str:
+    lines = [f"# {title}", "", TABLE_NOTE, "", *table_lines(frame), "",
+             "## Aggregate over all runs", "", IQM_NOTE, "", *iqm_lines(iqm_table)]
+    order = orderings_lines(frame)
+    if order:
+        lines += ["", "## Orderings", "", ORDERINGS_NOTE, "", *order]
     return "\n".join(lines) + "\n"
 
 

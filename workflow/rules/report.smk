@@ -70,3 +70,37 @@ rule run_rows:
     script:
         "../scripts/run_rows.py"
 
+
+
+SWEEP_FIGURES = [fig for fig in ("fig1", "fig4", "fig5", "fig6") if fig in FIGURE_RULES]
+PREVIOUS = config["report"].get("previous")  # an earlier Table 1 to set beside this one (before/after)
+
+
+rule reproduction:
+    # The numbers REPRODUCTION.md cites, in one file rendered from the other rules' tables and the figure
+    # sweeps' Parquet (logic in cgcivl.report.reproduction).
+    input:
+        table1=f"{FIGS}/table1.csv",
+        iqm=f"{FIGS}/table1_iqm.csv",
+        curves=[f"{FIGS}/curves.csv"] if "curves" in FIGURE_RULES else [],
+        section3=[f"{FIGS}/section3.csv"] if C.report_cells(config) else [],
+        sweeps=[f"{RESULTS}/{cell.run_dir}/eval.parquet" for fig in SWEEP_FIGURES
+                for cell in C.figure_cells(config, fig)],
+        previous=[PREVIOUS["table1"]] if PREVIOUS else [],
+    output:
+        report_item(f"{FIGS}/reproduction_tables.md", "reproduction", "Reproduction", "the cited tables",
+                    format="markdown"),
+    params:
+        title=f"Reproduction tables ({NAME} scale)",
+        about=C.describe(config, REPORTED_CELLS),
+        sweeps={fig: [f"{RESULTS}/{cell.run_dir}/eval.parquet" for cell in C.figure_cells(config, fig)]
+                for fig in SWEEP_FIGURES},
+        final_evals=config["eval"]["final_evals"],
+        previous=PREVIOUS,
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
+        gpu=0,
+    script:
+        "../scripts/reproduction.py"

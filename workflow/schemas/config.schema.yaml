@@ -284,6 +284,16 @@ properties:
           finishes, so long runs can be committed one by one
         type: boolean
         default: false
+      previous:
+        description: >
+          an earlier Table 1 (a committed table1.csv of this pipeline, e.g. a run of older code) that rule
+          reproduction sets beside this one, cell by cell, under the label given
+        type: object
+        additionalProperties: false
+        required: [table1, label]
+        properties:
+          table1: {type: string, minLength: 1}
+          label: {type: string, minLength: 1}
   analysis:
     description: "Section 3 value analysis (rules pair_truth, value_analysis): how many pairs, drawn how"
     type: object

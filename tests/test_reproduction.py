@@ -1,0 +1,76 @@
+"""reproduction_tables.md: every number in it comes from the tables and Parquet it is given."""
+import pandas as pd
+import pytest
+
+from cgcivl import config as C
+from cgcivl.analysis.pairs import summarise
+from cgcivl.report.reproduction import write_reproduction_tables
+from cgcivl.report.section3 import write_section3_report
+from cgcivl.report.table1 import default_runs, write_table1
+from cgcivl.results import load_evals, run_curves
+from test_table1 import synthetic_run
+
+LS = "pointmaze-large-stitch-v0"
+
+
+def _table1(tmp_path, name, rates_by_method):
+    """table1.csv and table1_iqm.csv of runs with the given final success rates (one per seed)."""
+    paths = [synthetic_run(tmp_path / name, m, LS, seed, {10: [r] * 5})
+             for m, rates in rates_by_method.items() for seed, r in enumerate(rates)]
+    write_table1(default_runs(paths, 1), out_prefix=tmp_path / name / "table1", title="t")
+    return tmp_path / name / "table1.csv", tmp_path / name / "table1_iqm.csv"
+
+
+def test_tables_render_the_numbers_of_their_inputs(tmp_path):
+    table1_csv, iqm_csv = _table1(tmp_path, "now", {"cgcivl": [0.6, 0.8], "gcivl": [0.2, 0.2], "hiql": [0.1, 0.1],
+                                                    "qrl": [0.5, 0.3]})
+    before_csv, _ = _table1(tmp_path, "before", {"cgcivl": [0.1, 0.1], "gcivl": [0.3, 0.3]})
+    # curves: cgcivl seeds at 50% and 100% at step 10, both 100% at step 20
+    curve_paths = [synthetic_run(tmp_path / "c", "cgcivl", LS, 0, {10: [0.5] * 5, 20: [1.0] * 5}),
+                   synthetic_run(tmp_path / "c", "cgcivl", LS, 1, {10: [1.0] * 5, 20: [1.0] * 5})]
+    curves_csv = tmp_path / "curves.csv"
+    run_curves(load_evals(curve_paths)).to_csv(curves_csv, index=False)
+    # a fig4 sweep point with seeds at 40% and 90%
+    sweep = [synthetic_run(tmp_path / "s", "cgcivl", LS, s, {10: [r] * 5}, variant="alpha0.5")
+             for s, r in enumerate([0.4, 0.9])]
+    pairs = pd.DataFrame({"source": [0, 0, 0], "pair_class": ["in_trajectory", "connected", "unconnected"],
+                          "v_true": [-1.0, -5.0, -100.0]})
+    summary = summarise(pairs.assign(V=pairs.v_true - 2.0), ["V"], floor=-100.0, floor_margin=5.0)
+    summary.insert(0, "run", "cgcivl/ls/default/0")
+    summary.to_csv(tmp_path / "one.csv", index=False)
+    write_section3_report([tmp_path / "one.csv"], tmp_path / "section3", "s3")
+
+    out = write_reproduction_tables(
+        tmp_path / "out" / "reproduction_tables.md", title="R", about="long scale: 4 methods", table1_csv=table1_csv,
+        iqm_csv=iqm_csv, curves_csv=curves_csv, section3_csv=tmp_path / "section3.csv",
+        sweeps={"fig4": sweep}, final_evals=1, previous={"table1": str(before_csv), "label": "50k steps"})
+    md = out.read_text()
+    for section in ("## Table 1, the paper beside", "## Orderings per row", "## Before and after",
+                    "## Learning curves", "## Fig. 4: CGCIVL under varying alpha", "## Section 3 value analysis"):
+        assert section in md
+    assert "**70.0 ± 10.0** (98 ± 2, -28.0)" in md  # Table 1's cell, the paper beside
+    assert f"| {LS} | CGCIVL > QRL > HIQL > GCIVL | CGCIVL > QRL > GCIVL > HIQL | no |" in md
+    assert "| 10.0 → 70.0 (98) |" in md and "| 30.0 → 20.0 (12) |" in md  # before -> now (paper)
+    assert "not run → 10.0 (13)" in md  # HIQL had no run before
+    assert "| CGCIVL | 2 | 75.0 ± 25.0 | 100.0 ± 0.0 |" in md  # curve points over seeds
+    assert f"| {LS} | CGCIVL | alpha0.5 | 2 | 65.0 ± 25.0 | 40.0-90.0 | 70.0 ± 10.0 |" in md
+    assert "| cgcivl/ls/default/0 | V | connected | 1 | -7 | -5 | -2 | 2 | 0 |" in md  # Section 3, V = V* - 2
+    rows = [line for line in md.splitlines() if line.startswith("| pointmaze") and "→" in line]
+    assert len(rows) == 1 and "not run → not run (7)" in rows[0]  # only the row either table ran
+    assert not list((tmp_path / "out").glob("*.tmp-*"))
+
+
+def test_optional_sections_are_left_out_when_not_configured(tmp_path):
+    table1_csv, iqm_csv = _table1(tmp_path, "now", {"gcivl": [0.2]})
+    md = write_reproduction_tables(tmp_path / "r.md", title="R", about="a", table1_csv=table1_csv,
+                                   iqm_csv=iqm_csv).read_text()
+    assert "## Table 1, the paper beside" in md and "No row ran all of CGCIVL, GCIVL, HIQL and QRL." in md
+    for section in ("Before and after", "Learning curves", "Fig. ", "Section 3"):
+        assert f"## {section}" not in md
+
+
+def test_a_previous_table_that_is_not_a_file_stops_the_config():
+    cfg = C.load(C.CONFIG_DIR / "smoke.yaml")
+    cfg["report"]["previous"] = {"table1": "paper_figs/default/none.csv", "label": "x"}
+    with pytest.raises(C.ConfigError, match="report.previous.table1: 'paper_figs/default/none.csv' is not a file here"):
+        C.check_semantics(cfg)
