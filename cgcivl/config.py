@@ -318,9 +318,9 @@ def figure_cells(cfg: dict, fig: str) -> list[Cell]:
     seeds = cfg["figures"].get("seeds") or cfg["seeds"]
     if fig == "fig3":
         return _restrict(cfg, [Cell(m, spec["dataset"], spec["variant"], spec["seed"]) for m in spec["methods"]])
-    if fig == "curves":
+    if fig == "curves":  # Table 1's own runs, over Table 1's seeds (no training of their own)
         return _restrict(cfg, [Cell(m, d, "default", s) for m in cfg["methods"] for d in spec["datasets"]
-                               for s in seeds])
+                               for s in cfg["seeds"]])
     if fig == "fig1":
         method, variants = spec["method"], [sweep_variant("alpha", a) for a in spec["alphas"]]
     elif fig == "fig4":

@@ -43,6 +43,8 @@ figures:                  # the paper's figures at this scale: one seed per swee
   fig5: {datasets: [pointmaze-large-navigate-v0, pointmaze-large-stitch-v0], etas: [0.0, 0.01, 1.0]}
   fig6: {datasets: [pointmaze-large-navigate-v0, pointmaze-giant-navigate-v0, pointmaze-large-stitch-v0,
                     pointmaze-giant-stitch-v0]}
+  curves: {datasets: [pointmaze-medium-navigate-v0, pointmaze-large-navigate-v0, pointmaze-giant-navigate-v0,
+                      pointmaze-medium-stitch-v0, pointmaze-large-stitch-v0, pointmaze-giant-stitch-v0]}
 report:                   # rule reproduction sets the first default run's Table 1 beside this one
   previous: {table1: paper_figs/default/before-fix/table1.csv,
              label: "the first default run (50k steps, before issues 18 and 19)"}

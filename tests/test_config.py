@@ -178,6 +178,14 @@ def test_figure_sweep_values_are_checked():
     assert "unknown dataset 'pointmaze-tiny-stitch-v0'" in rejected(cfg)
 
 
+
+def test_learning_curves_read_table1_seeds_and_sweeps_the_figure_seeds():
+    cfg = smoke()  # seeds [0, 1], figures.seeds [0]
+    assert {c.seed for c in C.figure_cells(cfg, "curves")} == {0, 1}
+    assert set(C.figure_cells(cfg, "curves")) <= set(C.cells(cfg))  # nothing trained for the curves alone
+    assert {c.seed for c in C.figure_cells(cfg, "fig4")} == {0}
+
+
 def test_describe_says_what_runs_a_caption_covers():
     cfg = C.load(REPO / "config" / "smoke.yaml")
     text = C.describe(cfg, C.cells(cfg))

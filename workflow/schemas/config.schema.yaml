@@ -264,8 +264,8 @@ properties:
           datasets: {$ref: "#/$defs/datasets"}
       curves:
         description: >
-          success vs gradient steps of every method of the config (default variant), the mean over seeds
-          and each seed, a panel per dataset (rule curves)
+          success vs gradient steps of every method of the config (default variant, Table 1's seeds, not
+          figures.seeds), the mean over seeds and each seed, a panel per dataset (rule curves)
         type: object
         additionalProperties: false
         required: [datasets]
