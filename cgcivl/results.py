@@ -47,13 +47,18 @@ def run_curves(evals: pd.DataFrame) -> pd.DataFrame:
     return (100.0 * per_task.groupby(keys).mean()).rename("success").reset_index()
 
 
+def seed_stats(curves: pd.DataFrame) -> pd.DataFrame:
+    """`run_curves` rows summarised over seeds: n_seeds, success_mean and success_std (ddof 0, as in
+    Table 1), one row per method, dataset, variant and step."""
+    keys = ["method", "dataset", "variant", "step"]
+    return curves.groupby(keys).success.agg(
+        n_seeds="size", success_mean="mean", success_std=lambda x: x.std(ddof=0)).reset_index()
+
+
 def learning_curves(evals: pd.DataFrame) -> pd.DataFrame:
     """Success (%) at every evaluation step: per run the mean over tasks (weighted equally), then mean and
-    std (ddof 0, as in Table 1) over seeds, one row per method, dataset, variant and step."""
-    keys = ["method", "dataset", "variant"]
-    curves = run_curves(evals).groupby(keys + ["step"]).success.agg(
-        n_seeds="size", success_mean="mean", success_std=lambda x: x.std(ddof=0))
-    return curves.reset_index()
+    std over seeds (`seed_stats`)."""
+    return seed_stats(run_curves(evals))
 
 
 def find_runs(results_dir, method=None, dataset=None, variant=None, seed=None) -> list[Path]:

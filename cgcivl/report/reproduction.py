@@ -17,7 +17,7 @@ import pandas as pd
 from cgcivl import io
 from cgcivl.report import section3, table1
 from cgcivl.report.table1 import METHOD_LABELS, METHODS
-from cgcivl.results import final_successes, load_evals
+from cgcivl.results import final_successes, load_evals, seed_stats
 
 SWEEP_TITLES = {"fig1": "Fig. 1: GCIVL under varying alpha", "fig4": "Fig. 4: CGCIVL under varying alpha",
                 "fig5": "Fig. 5: CGCIVL under varying eta", "fig6": "Fig. 6: ablations of CGCIVL"}
@@ -38,30 +38,24 @@ def before_after_lines(now: pd.DataFrame, before: pd.DataFrame) -> list[str]:
     for (env, kind, dataset), rows in merged.groupby(["env", "dataset_type", "dataset"], sort=False):
         if not ((rows.status == "run") | (rows.status_before == "run")).any():
             continue
-        cells = {r.method: f"{_mean(r.success_mean_before, r.status_before)} → {_mean(r.success_mean, r.status)} "
-                           f"({r.paper_mean:.0f})" for r in rows.itertuples()}
+        cells = {r.method: f"{_mean_std(r.success_mean_before, np.nan, int(r.status_before == 'run'))} → "
+                           f"{_mean_std(r.success_mean, np.nan, int(r.status == 'run'))} ({r.paper_mean:.0f})"
+                 for r in rows.itertuples()}
         label = "average performance" if dataset == "average" else dataset
         body.append([env, kind, label] + [cells[m] for m in METHODS])
     return io.markdown_table(["Environment", "Type", "Dataset"] + [METHOD_LABELS[m] for m in METHODS], body)
 
 
-def _mean(mean: float, status) -> str:
-    return f"{mean:.1f}" if status == "run" else "not run"
-
-
 def curve_lines(curves: pd.DataFrame) -> list[str]:
     """Per dataset: each method's success at every evaluation step, mean ± std over seeds (ddof 0)."""
     lines = []
-    stats = curves.groupby(["dataset", "method", "step"]).success.agg(
-        n="size", mean="mean", std=lambda x: float(np.std(x, ddof=0))).reset_index()
-    for dataset, of_dataset in stats.groupby("dataset", sort=True):
+    for dataset, of_dataset in seed_stats(curves).groupby("dataset", sort=True):
         steps = sorted(of_dataset.step.unique())
         body = []
         for method in [m for m in METHODS if m in set(of_dataset.method)]:
             mine = of_dataset[of_dataset.method == method].set_index("step")
-            seeds = io.span(mine.n)
-            body.append([METHOD_LABELS[method], seeds] + [
-                _mean_std(mine.loc[s, "mean"], mine.loc[s, "std"], mine.loc[s, "n"]) if s in mine.index else ""
+            body.append([METHOD_LABELS[method], io.span(mine.n_seeds)] + [
+                _mean_std(*mine.loc[s, ["success_mean", "success_std", "n_seeds"]]) if s in mine.index else ""
                 for s in steps])
         lines += [f"### {dataset}", "",
                   *io.markdown_table(["Method", "Seeds"] + [f"{s:,}" for s in steps], body), ""]
@@ -72,7 +66,7 @@ def sweep_lines(runs: pd.DataFrame, table: pd.DataFrame) -> list[str]:
     """One figure sweep's points: final success per (dataset, variant) over seeds (mean ± std and range),
     beside Table 1's cell of the same method and dataset (its seeds' mean ± std and range), so a gap
     between points can be read against one cell's seed spread."""
-    cell_runs = table.set_index(["dataset", "method"])
+    cell_runs = table[table.row == "dataset"].set_index(["dataset", "method"])
     body = []
     for (dataset, method, variant), points in runs.groupby(["dataset", "method", "variant"], sort=True):
         s = points.success.to_numpy()

@@ -71,8 +71,8 @@ rule run_rows:
         "../scripts/run_rows.py"
 
 
-
-SWEEP_FIGURES = [fig for fig in ("fig1", "fig4", "fig5", "fig6") if fig in FIGURE_RULES]
+SWEEP_EVALS = {fig: [f"{RESULTS}/{cell.run_dir}/eval.parquet" for cell in C.figure_cells(config, fig)]
+               for fig in ("fig1", "fig4", "fig5", "fig6") if fig in FIGURE_RULES}  # each sweep's runs
 PREVIOUS = config["report"].get("previous")  # an earlier Table 1 to set beside this one (before/after)
 
 
@@ -84,8 +84,7 @@ rule reproduction:
         iqm=f"{FIGS}/table1_iqm.csv",
         curves=[f"{FIGS}/curves.csv"] if "curves" in FIGURE_RULES else [],
         section3=[f"{FIGS}/section3.csv"] if C.report_cells(config) else [],
-        sweeps=[f"{RESULTS}/{cell.run_dir}/eval.parquet" for fig in SWEEP_FIGURES
-                for cell in C.figure_cells(config, fig)],
+        sweeps=sorted({path for paths in SWEEP_EVALS.values() for path in paths}),
         previous=[PREVIOUS["table1"]] if PREVIOUS else [],
     output:
         report_item(f"{FIGS}/reproduction_tables.md", "reproduction", "Reproduction", "the cited tables",
@@ -93,8 +92,7 @@ rule reproduction:
     params:
         title=f"Reproduction tables ({NAME} scale)",
         about=C.describe(config, REPORTED_CELLS),
-        sweeps={fig: [f"{RESULTS}/{cell.run_dir}/eval.parquet" for cell in C.figure_cells(config, fig)]
-                for fig in SWEEP_FIGURES},
+        sweeps=SWEEP_EVALS,
         final_evals=config["eval"]["final_evals"],
         previous=PREVIOUS,
     threads: 1
