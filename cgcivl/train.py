@@ -242,7 +242,9 @@ def train_cells(cells: list[Cell], hp: dict, dataset_path, out_dirs, config_hash
                "train_time_s": prog["train_time"], "eval_time_s": prog["eval_time"],
                "resumed_from_step": done_steps or None, "seeds_in_process": len(cells),
                "cpu_affinity": sorted(os.sched_getaffinity(0)),
-               "train_steps_per_s": (hp["train_steps"] - done_steps) / max(prog["train_time"], 1e-9),
+               # every step over the time every process of the run spent on them (a resumed run's
+               # train_time includes the processes before it; wall_time_s is this process's only)
+               "train_steps_per_s": hp["train_steps"] / max(prog["train_time"], 1e-9),
                "finished": io.utc_now()}
         io.save_json(out_dir / "run.json", run)
         (out_dir / CHECKPOINT).unlink(missing_ok=True)  # complete: params.msgpack holds the final state

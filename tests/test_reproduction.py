@@ -1,4 +1,6 @@
 """reproduction_tables.md: every number in it comes from the tables and Parquet it is given."""
+import json
+
 import pandas as pd
 import pytest
 
@@ -60,12 +62,37 @@ def test_tables_render_the_numbers_of_their_inputs(tmp_path):
     assert not list((tmp_path / "out").glob("*.tmp-*"))
 
 
+def test_wall_time_per_phase_sums_what_the_jobs_recorded(tmp_path):
+    table1_csv, iqm_csv = _table1(tmp_path, "now", {"gcivl": [0.2]})
+    runs = pd.DataFrame({"method": ["cgcivl", "cgcivl", "gcivl"], "dataset": LS, "variant": "default",
+                         "seed": [0, 1, 0], "success": 1.0, "train_steps": [1000, 1000, 1_000_000],
+                         "wall_time_s": 1.0, "compile_time_s": 5.0, "train_time_s": [10.0, 20.0, 4000.0],
+                         "eval_time_s": [30.0, 90.0, 60.0]})
+    runs.to_csv(tmp_path / "runs.csv", index=False)
+    (tmp_path / "collected.npz.json").write_text(json.dumps({"source": "generated", "wall_time_s": 600.0}))
+    (tmp_path / "official.npz.json").write_text(json.dumps({"source": "official"}))  # downloaded: no time
+    (tmp_path / "expert.json").write_text(json.dumps({"kind": "ant", "wall_time_s": 7200.0}))
+    md = write_reproduction_tables(
+        tmp_path / "r.md", title="R", about="a", table1_csv=table1_csv, iqm_csv=iqm_csv,
+        runs_csv=tmp_path / "runs.csv", sidecars=[tmp_path / "collected.npz.json", tmp_path / "official.npz.json"],
+        experts=[tmp_path / "expert.json"]).read_text()
+    assert "## Wall time per phase" in md
+    assert "| expert training (ant) | 1 | 2.00 h | 2.00 h (2.00 h to 2.00 h) |" in md
+    assert "| dataset collection | 1 | 10.0 min | 10.0 min (10.0 min to 10.0 min) |" in md
+    assert "| compilation | 3 | 15 s | 5 s (5 s to 5 s) |" in md
+    assert "| training | 3 | 1.12 h | 22.4 min (10 s to 1.11 h) |" in md
+    assert "| evaluation | 3 | 3.0 min | 1.0 min (30 s to 1.5 min) |" in md
+    assert "| all phases | 5 | 3.34 h |  |" in md  # 7200 + 600 + 15 + 4030 + 180 s in 1 + 1 + 3 jobs
+    assert "| CGCIVL | 2 | 1,000 | 75 (50 to 100) | 30 s | 2.0 min |" in md  # 1000 steps in 10 s and in 20 s
+    assert "| GCIVL | 1 | 1,000,000 | 250 (250 to 250) | 1.11 h | 1.0 min |" in md
+
+
 def test_optional_sections_are_left_out_when_not_configured(tmp_path):
     table1_csv, iqm_csv = _table1(tmp_path, "now", {"gcivl": [0.2]})
     md = write_reproduction_tables(tmp_path / "r.md", title="R", about="a", table1_csv=table1_csv,
                                    iqm_csv=iqm_csv).read_text()
     assert "## Table 1, the paper beside" in md and "No row ran all of CGCIVL, GCIVL, HIQL and QRL." in md
-    for section in ("Before and after", "Learning curves", "Fig. ", "Section 3"):
+    for section in ("Before and after", "Learning curves", "Fig. ", "Section 3", "Wall time"):
         assert f"## {section}" not in md
 
 

@@ -53,7 +53,10 @@ def test_resumed_run_equals_uninterrupted(tiny_pointmaze, uninterrupted, tmp_pat
     assert (tmp_path / T.CHECKPOINT).exists() and not (tmp_path / "eval.parquet").exists()
     monkeypatch.undo()
     T.train_cell(CELL, tiny_hp(), tiny_pointmaze[0], tmp_path, show_progress=False, checkpoint_interval=10)
-    assert json.loads((tmp_path / "run.json").read_text())["resumed_from_step"] == saved[-1]
+    record = json.loads((tmp_path / "run.json").read_text())
+    assert record["resumed_from_step"] == saved[-1]
+    # train_time_s holds the processes before the kill too, so the rate counts all steps, not the resumed ones
+    assert record["train_steps_per_s"] == pytest.approx(tiny_hp()["train_steps"] / record["train_time_s"])
     for name in OUTPUTS:
         assert (tmp_path / name).read_bytes() == (uninterrupted / name).read_bytes(), name
 

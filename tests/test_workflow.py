@@ -120,8 +120,9 @@ def test_smoke_workflow_end_to_end(workdir):
     assert set(profile.method) == set(claims.baseline) | {"cgcivl"} and (profile.n_runs == 4).all()
     cited = (figs / "reproduction_tables.md").read_text()  # what REPRODUCTION.md cites, rendered
     for section in ("Table 1, the paper beside", "Orderings per row", "Learning curves", "Fig. 1", "Fig. 4",
-                    "Fig. 5", "Fig. 6"):
+                    "Fig. 5", "Fig. 6", "Wall time per phase"):
         assert f"## {section}" in cited, section
+    assert "| dataset collection | 2 |" in cited and "| training | 42 |" in cited  # every job's own timing
     table1_rows = [line for line in (figs / "table1.md").read_text().splitlines() if "medium-stitch" in line]
     assert table1_rows and all(line in cited for line in table1_rows)  # the same cells as table1.md
 

@@ -2,13 +2,16 @@
 Table 1 with the paper beside it and the orderings per row, the same table before and after a change (a
 committed earlier table1.csv, where the config names one), every learning curve's points, the figure
 sweeps' final success per point with its seed spread beside Table 1's cell of the same method, and
-Section 3's value analysis. It reads only what other rules rendered from the runs' Parquet (table1.csv,
-table1_iqm.csv, curves.csv, section3.csv) and the sweeps' own Parquet, so no number in it is typed.
+Section 3's value analysis, and the measured wall time per phase. It reads only what other rules rendered
+from the runs' Parquet (table1.csv, table1_iqm.csv, curves.csv, section3.csv, runs.csv), the sweeps' own
+Parquet and the timings the jobs recorded of themselves (datasets' sidecars, experts' records), so no number
+in it is typed.
 
 Every section has a fixed title, so prose can link `reproduction_tables.md#<section>`.
 """
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -80,10 +83,57 @@ def sweep_lines(runs: pd.DataFrame, table: pd.DataFrame) -> list[str]:
                               "Table 1 cell (default)"], body)
 
 
+def _duration(seconds: float) -> str:
+    if seconds >= 3600:
+        return f"{seconds / 3600:.2f} h"
+    return f"{seconds / 60:.1f} min" if seconds >= 60 else f"{seconds:.0f} s"
+
+
+def phase_jobs(runs: pd.DataFrame, sidecars=(), experts=()) -> pd.DataFrame:
+    """One row per job and phase with the seconds it recorded: experts' training (`experts`: their
+    expert.json records), dataset collection (`sidecars`: the datasets' .npz.json; an official dataset that
+    was downloaded, not collected, records no time and is left out), and each run's compilation, training
+    and evaluation (`runs`: runs.csv, rule provenance), three phases of one job."""
+    rows = [(f"expert {i}", f"expert training ({e['kind']})", e["wall_time_s"]) for i, e in enumerate(experts)]
+    rows += [(f"dataset {i}", "dataset collection", s["wall_time_s"])
+             for i, s in enumerate(sidecars) if "wall_time_s" in s]
+    for phase, column in (("compilation", "compile_time_s"), ("training", "train_time_s"),
+                          ("evaluation", "eval_time_s")):
+        rows += [(f"run {i}", phase, t) for i, t in enumerate(runs[column])]
+    return pd.DataFrame(rows, columns=["job", "phase", "seconds"])
+
+
+def timing_lines(runs: pd.DataFrame, sidecars=(), experts=()) -> list[str]:
+    """Each phase's jobs, summed time and time per job; then per method its runs' training speed
+    (steps over training time) and summed training and evaluation time."""
+    jobs = phase_jobs(runs, sidecars, experts)
+    body = [[phase, len(t), _duration(t.sum()), f"{_duration(t.mean())} ({_duration(t.min())} to {_duration(t.max())})"]
+            for phase, t in jobs.groupby("phase", sort=False).seconds]
+    body.append(["all phases", jobs.job.nunique(), _duration(jobs.seconds.sum()), ""])
+    per_method = []
+    for method in [m for m in METHODS if m in set(runs.method)]:
+        mine = runs[runs.method == method]
+        rate = mine.train_steps / mine.train_time_s
+        per_method.append([METHOD_LABELS[method], len(mine), io.span(mine.train_steps, "{:,}"),
+                           f"{rate.mean():.0f} ({rate.min():.0f} to {rate.max():.0f})",
+                           _duration(mine.train_time_s.sum()), _duration(mine.eval_time_s.sum())])
+    return [*io.markdown_table(["Phase", "Jobs", "Summed", "Per job: mean (range)"], body), "",
+            *io.markdown_table(["Method", "Runs", "Steps per run", "Training steps/s per run: mean (range)",
+                                "Training, summed", "Evaluation, summed"], per_method)]
+
+
+TIMING_NOTE = ("Seconds each job recorded of itself, summed over jobs: the elapsed time is shorter where jobs "
+               "ran side by side (two at a time on the 2-core machine). A run resumed from its checkpoint sums "
+               "the training and evaluation of all its processes (steps redone after a kill count again); its "
+               "compilation is its last process's. Rendering the tables and figures is not included.")
+
+
 def reproduction_markdown(title: str, about: str, table1_csv, iqm_csv, curves_csv=None, section3_csv=None,
-                          sweeps: dict | None = None, final_evals: int = 1, previous: dict | None = None) -> str:
+                          sweeps: dict | None = None, final_evals: int = 1, previous: dict | None = None,
+                          runs_csv=None, sidecars=(), experts=()) -> str:
     """The whole file. `sweeps`: figure name -> the eval Parquet of its cells; `previous`: {'table1': a
-    committed table1.csv, 'label': what it was}."""
+    committed table1.csv, 'label': what it was}; `runs_csv`: rule provenance's runs.csv, with `sidecars`
+    and `experts` the paths of the datasets' sidecars and the experts' records (the wall time section)."""
     frame, iqm_table = pd.read_csv(table1_csv), pd.read_csv(iqm_csv)
     lines = [f"# {title}", "", f"{about}.", "",
              "Rendered by rule `reproduction` from the runs' Parquet and the tables other rules rendered from "
@@ -110,6 +160,10 @@ def reproduction_markdown(title: str, about: str, table1_csv, iqm_csv, curves_cs
                   f"and Table 1's cell of the same method and dataset.", "", *sweep_lines(runs, frame), ""]
     if section3_csv is not None:
         lines += ["## Section 3 value analysis", "", section3.tables_md(pd.read_csv(section3_csv)), ""]
+    if runs_csv is not None:
+        lines += ["## Wall time per phase", "", TIMING_NOTE, "",
+                  *timing_lines(pd.read_csv(runs_csv), [json.loads(Path(p).read_text()) for p in sidecars],
+                                [json.loads(Path(p).read_text()) for p in experts]), ""]
     return "\n".join(lines).rstrip("\n") + "\n"
 
 

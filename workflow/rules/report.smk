@@ -74,11 +74,13 @@ rule run_rows:
 SWEEP_EVALS = {fig: [f"{RESULTS}/{cell.run_dir}/eval.parquet" for cell in C.figure_cells(config, fig)]
                for fig in ("fig1", "fig4", "fig5", "fig6") if fig in FIGURE_RULES}  # each sweep's runs
 PREVIOUS = config["report"].get("previous")  # an earlier Table 1 to set beside this one (before/after)
+REPORTED_DATASETS = sorted({cell.dataset for cell in REPORTED_CELLS})
+REPORTED_EXPERTS = sorted({C.expert_kind(d) for d in REPORTED_DATASETS} - {None})
 
 
 rule reproduction:
-    # The numbers REPRODUCTION.md cites, in one file rendered from the other rules' tables and the figure
-    # sweeps' Parquet (logic in cgcivl.report.reproduction).
+    # The numbers REPRODUCTION.md and README cite, in one file rendered from the other rules' tables, the
+    # figure sweeps' Parquet and the timings jobs recorded (logic in cgcivl.report.reproduction).
     input:
         table1=f"{FIGS}/table1.csv",
         iqm=f"{FIGS}/table1_iqm.csv",
@@ -86,6 +88,9 @@ rule reproduction:
         section3=[f"{FIGS}/section3.csv"] if C.report_cells(config) else [],
         sweeps=sorted({path for paths in SWEEP_EVALS.values() for path in paths}),
         previous=[PREVIOUS["table1"]] if PREVIOUS else [],
+        runs=f"{FIGS}/runs.csv",  # the runs' timings (wall time per phase)
+        sidecars=[f"{RESULTS}/datasets/{d}.npz.json" for d in REPORTED_DATASETS],
+        experts=[f"{RESULTS}/experts/{kind}/expert.json" for kind in REPORTED_EXPERTS],
     output:
         report_item(f"{FIGS}/reproduction_tables.md", "reproduction", "Reproduction", "the cited tables",
                     format="markdown"),
