@@ -125,7 +125,9 @@ def timing_lines(runs: pd.DataFrame, sidecars=(), experts=()) -> list[str]:
 TIMING_NOTE = ("Seconds each job recorded of itself, summed over jobs: the elapsed time is shorter where jobs "
                "ran side by side (two at a time on the 2-core machine). A run resumed from its checkpoint sums "
                "the training and evaluation of all its processes (steps redone after a kill count again); its "
-               "compilation is its last process's. Rendering the tables and figures is not included.")
+               "compilation is its last process's. With `run.vmap_seeds` (one process trains a cell's seeds "
+               "together) each seed counts as a job, with its share of the training time and the process's "
+               "whole compilation. Rendering the tables and figures is not included.")
 
 
 def reproduction_markdown(title: str, about: str, table1_csv, iqm_csv, curves_csv=None, section3_csv=None,
