@@ -89,8 +89,8 @@ rule reproduction:
         sweeps=sorted({path for paths in SWEEP_EVALS.values() for path in paths}),
         previous=[PREVIOUS["table1"]] if PREVIOUS else [],
         runs=f"{FIGS}/runs.csv",  # the runs' timings (wall time per phase)
-        sidecars=[f"{RESULTS}/datasets/{d}.npz.json" for d in REPORTED_DATASETS],
-        experts=[f"{RESULTS}/experts/{kind}/expert.json" for kind in REPORTED_EXPERTS],
+        sidecars=expand(rules.dataset.output.sidecar, dataset=REPORTED_DATASETS),  # as the rules name them
+        experts=expand(rules.expert.output.record, kind=REPORTED_EXPERTS),
     output:
         report_item(f"{FIGS}/reproduction_tables.md", "reproduction", "Reproduction", "the cited tables",
                     format="markdown"),
