@@ -3,6 +3,10 @@
 eval.parquet holds one row per (step, task, episode) with columns method, dataset, variant, seed, step,
 task_id, episode, success (0/1), episode_length; the run's metadata (hyperparameters, config hash, versions,
 commit) is in the file's schema metadata. See results/README.md.
+
+A config with `report.run_rows` commits each finished run's tidy rows (`report.provenance.write_run_rows`:
+its success at every evaluation step and its final success) and its reports read those rows, which outlive
+results/ and the machine. `load_curves` and `load_finals` read either kind of file, by its suffix.
 """
 from __future__ import annotations
 
@@ -59,6 +63,58 @@ def learning_curves(evals: pd.DataFrame) -> pd.DataFrame:
     """Success (%) at every evaluation step: per run the mean over tasks (weighted equally), then mean and
     std over seeds (`seed_stats`)."""
     return seed_stats(run_curves(evals))
+
+
+RUN_KEYS = ["method", "dataset", "variant", "seed"]
+ROW_COLUMNS = [*RUN_KEYS, "step", "success_at_step", "success"]  # what the reports read of a run's rows
+
+
+def is_run_rows(path) -> bool:
+    """A run's committed rows (.csv) rather than its eval.parquet."""
+    return Path(path).suffix == ".csv"
+
+
+def read_run_rows(path) -> pd.DataFrame:
+    """A run's committed rows, checked to hold one run with the columns the reports read."""
+    rows = pd.read_csv(path)
+    missing = [c for c in ROW_COLUMNS if c not in rows.columns]
+    if missing:
+        raise ValueError(f"{path}: not a run's rows (rule run_rows): missing columns {missing}")
+    if len(rows.drop_duplicates(RUN_KEYS)) != 1 or rows["step"].duplicated().any():
+        raise ValueError(f"{path}: a run's rows hold one run with one row per evaluation step")
+    return rows.sort_values("step", ignore_index=True)
+
+
+def load_curves(paths) -> pd.DataFrame:
+    """`run_curves` of every run in `paths` (eval.parquet files or committed run rows)."""
+    frames = [read_run_rows(p)[ROW_COLUMNS[:-1]].rename(columns={"success_at_step": "success"})
+              if is_run_rows(p) else run_curves(pd.read_parquet(p)) for p in paths]
+    if not frames:
+        return pd.DataFrame(columns=[*RUN_KEYS, "step", "success"])
+    return pd.concat(frames, ignore_index=True).sort_values([*RUN_KEYS, "step"], ignore_index=True)
+
+
+def _rows_final(path, final_evals: int) -> pd.DataFrame:
+    """A run's final success from its rows: the mean of its last `final_evals` evaluation steps (tasks
+    weighted equally, as `final_success`), which must agree with the final success the rows recorded."""
+    rows = read_run_rows(path)
+    final = rows["success_at_step"].tail(final_evals).mean()
+    recorded = rows["success"].iloc[0]
+    if len(rows) < final_evals or abs(final - recorded) > 1e-3:
+        raise ValueError(f"{path}: its recorded final success {recorded:.4f} is not the mean of its last "
+                         f"{final_evals} of {len(rows)} evaluations ({final:.4f}); were the rows written with "
+                         f"another eval.final_evals?")
+    return pd.DataFrame([{**rows.iloc[0][RUN_KEYS].to_dict(), "success": float(final)}])
+
+
+def load_finals(paths, final_evals: int) -> pd.DataFrame:
+    """`final_successes` of every run in `paths` (eval.parquet files or committed run rows)."""
+    frames = [_rows_final(p, final_evals) if is_run_rows(p) else final_successes(pd.read_parquet(p), final_evals)
+              for p in paths]
+    if not frames:
+        return pd.DataFrame(columns=[*RUN_KEYS, "success"])
+    frame = pd.concat(frames, ignore_index=True).astype({"seed": int})
+    return frame.sort_values(RUN_KEYS, ignore_index=True)
 
 
 def find_runs(results_dir, method=None, dataset=None, variant=None, seed=None) -> list[Path]:

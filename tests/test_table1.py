@@ -7,7 +7,7 @@ import pytest
 from cgcivl import io
 from cgcivl.report.provenance import write_provenance, write_run_rows
 from cgcivl.report.table1 import default_runs, write_table1
-from cgcivl.results import final_success, learning_curves, load_evals
+from cgcivl.results import final_success, learning_curves, load_curves, load_evals, load_finals
 
 
 def synthetic_run(tmp_path, method, dataset, seed, successes_by_step, variant="default"):
@@ -144,6 +144,40 @@ def test_one_runs_rows_carry_its_curve_and_final_success(tmp_path):
     assert rows["success_at_step"].tolist() == pytest.approx([0.0, 20.0, 60.0])
     assert rows["success"].tolist() == pytest.approx([40.0] * 3)  # the mean of the last two evaluations
     assert set(rows["git_commit"]) == {"abc"} and set(rows["seed"]) == {2} and set(rows["config_hash"]) == {"h"}
+
+
+def test_reports_read_committed_rows_as_they_read_the_parquet(tmp_path):
+    ds = "pointmaze-large-stitch-v0"
+    steps = [{10: [0] * 5, 20: [1, 0, 0, 0, 0], 30: [1, 1, 1, 0.5, 0]}, {10: [1] * 5, 20: [0] * 5, 30: [1, 1, 0, 0, 0]}]
+    evals = [with_run_record(synthetic_run(tmp_path / "runs", m, ds, seed, by_step), "abc", 5.0)
+             for m in ("qrl", "hiql") for seed, by_step in enumerate(steps)]
+    rows = [tmp_path / "rows" / f"{p.parts[-5]}-{p.parts[-2]}.csv" for p in evals]
+    for path, out in zip(evals, rows):
+        write_run_rows(path, final_evals=2, out=out)
+    pd.testing.assert_frame_equal(load_finals(rows, 2), load_finals(evals, 2), atol=1e-4)
+    assert load_finals(rows, 2).success.tolist() == pytest.approx([45.0, 20.0, 45.0, 20.0])  # (20+70)/2, (0+40)/2; hiql, then qrl
+    pd.testing.assert_frame_equal(load_curves(rows), load_curves(evals), atol=1e-4)
+    from_rows = write_table1(default_runs(rows, 2), out_prefix=tmp_path / "a" / "table1", title="t")
+    from_parquet = write_table1(default_runs(evals, 2), out_prefix=tmp_path / "b" / "table1", title="t")
+    pd.testing.assert_frame_equal(from_rows, from_parquet, atol=1e-4)
+    assert (tmp_path / "a" / "table1.md").read_text() == (tmp_path / "b" / "table1.md").read_text()
+    # rows written with another number of final evaluations do not pass for this config's finals
+    with pytest.raises(ValueError, match="another eval.final_evals"):
+        load_finals(rows[:1], 3)
+
+
+def test_committed_rows_stand_for_their_run_only_while_it_is_absent_and_its_config_unchanged(tmp_path):
+    from cgcivl.report.provenance import rows_stand_for_run
+
+    path = with_run_record(synthetic_run(tmp_path / "runs", "qrl", "pointmaze-large-stitch-v0", 0, {10: [1] * 5}),
+                           "abc", 5.0)
+    rows = tmp_path / "rows" / "seed0.csv"
+    assert not rows_stand_for_run(rows, path, "h")  # no rows
+    write_run_rows(path, final_evals=1, out=rows)
+    assert not rows_stand_for_run(rows, path, "h")  # the run is here: its rows are written from it afresh
+    path.unlink()
+    assert rows_stand_for_run(rows, path, "h")
+    assert not rows_stand_for_run(rows, path, "other")  # made with other hyperparameters: stale
 
 
 def test_provenance_refuses_an_unfinished_run(tmp_path):

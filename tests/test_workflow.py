@@ -67,10 +67,32 @@ def test_dry_run_with_every_config(workdir, configfile):
 
 def test_long_scale_plans_its_row_curves_value_analysis_and_per_run_rows(workdir):
     out = snakemake(workdir, "-n", "--cores", "2", "all", "--configfile", "config/long.yaml").stdout
-    for job, count in (("train", 12), ("run_rows", 12), ("curves", 1), ("value_analysis", 4),
+    for job, count in (("train", 12), ("run_rows", 12), ("curves", 1), ("value_analysis", 4), ("analysis_rows", 4),
                        ("section3_report", 1), ("table1", 1), ("reproduction", 1)):
         assert re.search(rf"^{job}\s+{count}$", out, re.M), job
     assert "paper_figs/long/runs/cgcivl/pointmaze-large-stitch-v0/default/seed2.csv" in out
+
+
+def test_committed_run_rows_stand_for_runs_no_longer_here(tmp_path):
+    # A long config's finished runs are committed as rows (results/ does not outlive the machine): the row
+    # and figure read them and train only the runs without rows, or with rows of other hyperparameters.
+    from cgcivl import config as C
+
+    root = copy_tracked(tmp_path / "clone")
+    cfg = C.load(REPO / "config" / "long.yaml")
+    dataset = "pointmaze-large-stitch-v0"
+    for method, seed, config_hash in (("gcivl", 0, None), ("gcivl", 1, None), ("qrl", 0, "stale")):
+        cell = C.Cell(method, dataset, "default", seed)
+        rows = pd.DataFrame({"method": method, "dataset": dataset, "variant": "default", "seed": seed,
+                             "step": [800_000, 900_000, 1_000_000], "success_at_step": [10.0, 20.0, 30.0],
+                             "success": 20.0, "config_hash": config_hash or C.digest(C.resolve(cfg, cell))})
+        path = root / "paper_figs" / "long" / f"{cell.run_dir}.csv"
+        path.parent.mkdir(parents=True, exist_ok=True)
+        rows.to_csv(path, index=False)
+    out = snakemake(root, "-n", "--cores", "2", "table1", "curves", "--configfile", "config/long.yaml").stdout
+    assert re.search(r"^train\s+10$", out, re.M) and re.search(r"^run_rows\s+10$", out, re.M)
+    assert "runs/gcivl/pointmaze-large-stitch-v0/default/seed0/" not in out
+    assert "runs/qrl/pointmaze-large-stitch-v0/default/seed0/eval.parquet" in out  # stale rows: trained again
 
 
 def test_bad_config_stops_before_any_job(workdir):

@@ -1,5 +1,5 @@
 """Figures 1, 3, 4, 5 and 6 of the paper, and every method's learning curves (`curves`), rendered only from
-Parquet that runs wrote.
+what runs wrote: their eval.parquet, or the rows a config with `report.run_rows` commits from it.
 
 Learning curves are per-run success (%) at every evaluation (tasks weighted equally), drawn as the mean
 over seeds with a shaded 95% bootstrap interval over seeds (seaborn, fixed bootstrap seed). Fig. 1 plots
@@ -20,7 +20,7 @@ import seaborn as sns  # noqa: E402
 from cgcivl import io  # noqa: E402
 from cgcivl.report.stats import score_distribution  # noqa: E402
 from cgcivl.report.table1 import METHOD_LABELS, METHODS, default_runs  # noqa: E402
-from cgcivl.results import final_successes, load_evals, run_curves  # noqa: E402
+from cgcivl.results import load_curves, load_finals  # noqa: E402
 
 INTERVAL = dict(errorbar=("ci", 95), n_boot=1000, seed=0)
 ABLATION_STYLE = {  # Fig. 6's colours as in the paper: full (blue), w/o HF (green), w/o QD (red)
@@ -78,7 +78,7 @@ def _check_runs(frame: pd.DataFrame, datasets, what: str) -> None:
 
 def fig1(eval_paths, spec: dict, final_evals: int, out_prefix, scale: str) -> list[Path]:
     """Success vs alpha of one method (GCIVL in the paper), a panel per dataset."""
-    runs = final_successes(load_evals(eval_paths), final_evals)
+    runs = load_finals(eval_paths, final_evals)
     _check_runs(runs, spec["datasets"], "fig1")
     runs["alpha"] = [variant_value(v, "alpha") for v in runs["variant"]]
     sns.set_theme(style="whitegrid")
@@ -94,7 +94,7 @@ def fig1(eval_paths, spec: dict, final_evals: int, out_prefix, scale: str) -> li
 
 def curves_figure(eval_paths, datasets, hue_of, title: str, out_prefix, palette=None, labels=None) -> list[Path]:
     """Learning curves, a panel per dataset; `hue_of(variant)` names each run's curve."""
-    curves = run_curves(load_evals(eval_paths))
+    curves = load_curves(eval_paths)
     _check_runs(curves, datasets, title)
     curves["curve"] = [hue_of(v) for v in curves["variant"]]
     order = list(dict.fromkeys(labels or sorted(curves["curve"].unique(), key=_natural)))
@@ -137,7 +137,7 @@ def curves(eval_paths, spec, out_prefix, scale: str) -> list[Path]:
     """Success vs gradient steps of every method, a panel per dataset: the mean over seeds (bold, with each
     evaluation marked) and each seed (thin, same colour), so a mean is never read without its spread; the
     plotted numbers are written beside the figure as `<out_prefix>.csv` (one row per run and step)."""
-    runs = run_curves(load_evals(eval_paths))
+    runs = load_curves(eval_paths)
     _check_runs(runs, spec["datasets"], "curves")
     methods = list(dict.fromkeys(runs["method"]))
     palette = dict(zip(methods, sns.color_palette("tab10", len(methods))))

@@ -59,6 +59,18 @@ def write_run_rows(eval_path, final_evals: int, out) -> pd.DataFrame:
     return rows
 
 
+def rows_stand_for_run(rows_path, eval_path, config_hash: str) -> bool:
+    """Whether a run's committed rows stand for the run, so that a report reads them instead of training it
+    again: they exist, the run's own eval.parquet is not here (results/ does not outlive the machine; where
+    it is, the rows are written from it afresh) and every row carries `config_hash`, the hash of the
+    hyperparameters the config now gives the cell (rows of other hyperparameters are stale)."""
+    rows_path, eval_path = Path(rows_path), Path(eval_path)
+    if not rows_path.exists() or eval_path.exists():
+        return False
+    hashes = pd.read_csv(rows_path, usecols=["config_hash"], dtype=str)["config_hash"]
+    return set(hashes) == {config_hash}
+
+
 def provenance(records: list[dict], config: dict) -> dict:
     """The config of this report and what its runs recorded of themselves, deduplicated."""
     def distinct(key):

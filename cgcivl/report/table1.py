@@ -18,7 +18,7 @@ import pandas as pd
 from cgcivl import io
 from cgcivl.config import CONFIG_DIR
 from cgcivl.report.stats import iqm, stratified_bootstrap_ci
-from cgcivl.results import final_successes, load_evals
+from cgcivl.results import load_finals
 
 METHODS = ["gcbc", "gcivl", "gciql", "qrl", "crl", "hiql", "cgcivl"]
 METHOD_LABELS = {"gcbc": "GCBC", "gcivl": "GCIVL", "gciql": "GCIQL", "qrl": "QRL", "crl": "CRL",
@@ -39,10 +39,11 @@ def split_name(dataset: str) -> tuple[str, str]:
     return parts[0], parts[-2]
 
 
-def default_runs(eval_paths, final_evals: int) -> pd.DataFrame:
-    """One row per default-variant run: method, dataset, variant, seed, success (percent)."""
-    evals = load_evals(eval_paths)
-    return final_successes(evals[evals["variant"] == "default"], final_evals)
+def default_runs(run_paths, final_evals: int) -> pd.DataFrame:
+    """One row per default-variant run (`run_paths`: eval.parquet files or committed run rows): method,
+    dataset, variant, seed, success (percent)."""
+    runs = load_finals(run_paths, final_evals)
+    return runs[runs["variant"] == "default"].reset_index(drop=True)
 
 
 def bold_cells(frame: pd.DataFrame) -> pd.Series:

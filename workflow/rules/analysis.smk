@@ -62,10 +62,26 @@ rule selection:
         "../scripts/selection.py"
 
 
+rule analysis_rows:
+    # One run's value analysis, copied where a config that commits run rows (report.run_rows) keeps it: the
+    # analysis needs the run's parameters, which do not outlive the machine; its summary is small.
+    input:
+        analysis_rows_input,
+    output:
+        f"{FIGS}/analysis/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}.csv",
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+        gpu=0,
+    shell:
+        "cp {input} {output}.tmp-$$ && mv {output}.tmp-$$ {output}"
+
+
 rule section3_report:
     # Section 3's value analysis of the Table 1 runs of analysis.report_seeds, as one table.
     input:
-        summaries=[analysis_path(cell) for cell in C.report_cells(config)],
+        summaries=[analysis_record(cell) for cell in C.report_cells(config)],
     output:
         csv=report_item(f"{FIGS}/section3.csv", "section3", "Value analysis", "Section 3", format="tidy CSV"),
         md=report_item(f"{FIGS}/section3.md", "section3", "Value analysis", "Section 3", format="markdown"),

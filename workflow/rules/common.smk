@@ -49,9 +49,53 @@ def run_outputs(seeds):
     return {name.split(".")[0]: [f"{run}/seed{s}/{name}" for s in seeds] for name in RUN_FILES}
 
 
+# used by report.smk, figures.smk and analysis.smk
+RUN_ROWS = config["report"]["run_rows"]
+
+
+def committed_rows_stand(w):
+    """Whether run w's committed rows stand for it (cgcivl.report.provenance.rows_stand_for_run)."""
+    run_dir = f"runs/{w.method}/{w.dataset}/{w.variant}/seed{w.seed}"
+    return rows_stand_for_run(f"{FIGS}/{run_dir}.csv", f"{RESULTS}/{run_dir}/eval.parquet",
+                              C.digest(C.resolve(config, cell_of(w))))
+
+
+def run_rows_input(w):
+    """Rule run_rows' input: the run's eval.parquet and run.json, or nothing where its committed rows stand
+    for it, so that the run is not trained again."""
+    if committed_rows_stand(w):
+        return {}
+    run_dir = f"{RESULTS}/runs/{w.method}/{w.dataset}/{w.variant}/seed{w.seed}"
+    return {"eval": f"{run_dir}/eval.parquet", "run": f"{run_dir}/run.json"}
+
+
+def analysis_rows_input(w):
+    """Rule analysis_rows' input: the run's section3.csv, or nothing where a committed copy exists, the
+    run's section3.csv is not here and the run's committed rows stand for it (the analysis is of that run)."""
+    section3 = f"{RESULTS}/analysis/{w.method}/{w.dataset}/{w.variant}/seed{w.seed}/section3.csv"
+    copy = Path(f"{FIGS}/analysis/{w.method}/{w.dataset}/{w.variant}/seed{w.seed}.csv")
+    if copy.exists() and not Path(section3).exists() and committed_rows_stand(w):
+        return []
+    return [section3]
+
+
+def run_record(cell):
+    """What a report reads of a run: its eval.parquet, or, where the config commits each run's rows
+    (report.run_rows), those rows (written by run_rows). Committed rows outlive results/ and the machine: a run
+    with rows is not trained again for a report, and a run without them is trained."""
+    return f"{FIGS}/{cell.run_dir}.csv" if RUN_ROWS else f"{RESULTS}/{cell.run_dir}/eval.parquet"
+
+
+def analysis_record(cell):
+    """What section3_report reads of a run's value analysis: its section3.csv, or its committed copy
+    (written by analysis_rows) where the config commits run rows, for the reason `run_record` gives."""
+    committed = f"{FIGS}/analysis/{cell.method}/{cell.dataset}/{cell.variant}/seed{cell.seed}.csv"
+    return committed if RUN_ROWS else analysis_path(cell)
+
+
 # used by figures.smk
 def figure_evals(fig):
-    return lambda w: [f"{RESULTS}/{cell.run_dir}/eval.parquet" for cell in C.figure_cells(config, fig)]
+    return lambda w: [run_record(cell) for cell in C.figure_cells(config, fig)]
 
 
 FIGURE_LABELS = {"fig1": "Fig. 1", "fig3": "Fig. 3", "fig4": "Fig. 4", "fig5": "Fig. 5", "fig6": "Fig. 6"}

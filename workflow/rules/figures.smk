@@ -51,7 +51,7 @@ rule curves:
 rule performance_profile:
     # Run-score distributions of Table 1's methods (Agarwal et al., 2021), and the plotted numbers as CSV.
     input:
-        evals=[f"{RESULTS}/{cell.run_dir}/eval.parquet" for cell in CELLS],
+        evals=[run_record(cell) for cell in CELLS],
     output:
         png=report_item(f"{FIGS}/performance_profile.png", "performance_profile", "Figures", "performance profile"),
         pdf=f"{FIGS}/performance_profile.pdf",

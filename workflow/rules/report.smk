@@ -1,9 +1,9 @@
-# Reports read only the Parquet that runs wrote.
+# Reports read only what runs wrote: their Parquet, or the rows committed from it (`run_record`).
 
 
 rule table1:
     input:
-        evals=[f"{RESULTS}/{cell.run_dir}/eval.parquet" for cell in CELLS],
+        evals=[run_record(cell) for cell in CELLS],
     output:
         md=report_item(f"{FIGS}/table1.md", "table1", "Table 1", "Table 1", format="markdown"),
         csv=report_item(f"{FIGS}/table1.csv", "table1", "Table 1", "Table 1", format="tidy CSV"),
@@ -55,9 +55,9 @@ rule provenance:
 rule run_rows:
     # One finished run's tidy rows (its curve, final success, timings, commit, config hash): small enough to
     # commit as each run of a long config finishes (config report.run_rows), before the whole table exists.
+    # Where the rows are committed and the run is not here, they stand for it (`run_rows_input`).
     input:
-        eval=f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/eval.parquet",
-        run=f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/run.json",
+        unpack(run_rows_input),
     output:
         f"{FIGS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}.csv",
     params:

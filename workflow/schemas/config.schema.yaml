@@ -281,7 +281,9 @@ properties:
         description: >
           one tidy CSV per finished Table 1 run, paper_figs/<name>/runs/<method>/<dataset>/<variant>/seed<k>.csv
           (rule run_rows: its curve, final success, timings, commit and config hash), written as each run
-          finishes, so long runs can be committed one by one
+          finishes, so long runs can be committed one by one, and a copy of each report seed's value analysis
+          (rule analysis_rows); Table 1, the figures and section3_report then read those files, which stand
+          for a run no longer under results/ while their config hash is the cell's (results/README.md)
         type: boolean
         default: false
       previous:
