@@ -137,7 +137,13 @@ def check_semantics(cfg: dict) -> None:
             f"run.log_interval={run['log_interval']}"
         )
     rule = restriction(cfg)
+    per_method = rule.get("seeds") if isinstance(rule.get("seeds"), dict) else {}
+    if sorted(set(per_method) - set(cfg["methods"])):
+        raise ConfigError(f"restrict.seeds: methods {sorted(set(per_method) - set(cfg['methods']))} not in the "
+                          f"config's methods {cfg['methods']}")
     for key, chosen in rule.items():
+        if key == "seeds" and per_method:
+            chosen = set().union(*per_method.values())
         configured = set(cfg[key]) | (set(cfg.get("figures", {}).get("seeds") or []) if key == "seeds" else set())
         unknown = sorted(chosen - configured, key=str)
         if unknown and key != "variants":  # figure sweeps add variants beyond cfg["variants"]
@@ -259,24 +265,40 @@ def parse_variant(variant: str, cfg: dict | None = None) -> tuple[set[str], dict
 RESTRICT_KEYS = ("methods", "datasets", "variants", "seeds")
 
 
+def _seed_set(values, where: str) -> set[int]:
+    bad = [v for v in values if not str(v).isdigit()]
+    if bad:
+        raise ConfigError(f"{where}: {bad} are not non-negative integers")
+    return {int(v) for v in values}
+
+
 def restriction(cfg: dict) -> dict:
-    """The `restrict` key as sets (seeds as ints: `--config restrict=...` passes every value as a string)."""
+    """The `restrict` key as sets (seeds as ints: `--config restrict=...` passes every value as a string).
+    `seeds` is a list, or a mapping method -> list (the seeds kept of each method; methods not named keep
+    none), e.g. to render a cut: the seeds each method finished."""
     out = {}
     for key, values in (cfg.get("restrict") or {}).items():
         if key not in RESTRICT_KEYS:
             raise ConfigError(f"restrict.{key}: unknown; allowed {list(RESTRICT_KEYS)}")
-        if key == "seeds":
-            bad = [v for v in values if not str(v).isdigit()]
-            if bad:
-                raise ConfigError(f"restrict.seeds: {bad} are not non-negative integers")
-            values = [int(v) for v in values]
-        out[key] = set(values)
+        if key == "seeds" and isinstance(values, dict):
+            out[key] = {m: _seed_set(s, f"restrict.seeds.{m}") for m, s in values.items()}
+        else:
+            out[key] = _seed_set(values, "restrict.seeds") if key == "seeds" else set(values)
     return out
+
+
+def _kept(cell: Cell, rule: dict) -> bool:
+    for key, chosen in rule.items():
+        if key == "seeds" and isinstance(chosen, dict):
+            chosen = chosen.get(cell.method, set())
+        if getattr(cell, key[:-1]) not in chosen:
+            return False
+    return True
 
 
 def _restrict(cfg: dict, cells_: list[Cell]) -> list[Cell]:
     rule = restriction(cfg)
-    return [c for c in cells_ if all(getattr(c, k[:-1]) in v for k, v in rule.items())]
+    return [c for c in cells_ if _kept(c, rule)]
 
 
 def cells(cfg: dict) -> list[Cell]:

@@ -134,6 +134,19 @@ def test_paper_scale_plans_every_cell_with_the_papers_steps():
     assert {c.variant for c in fig_cells} >= {"alpha0.1", "eta0", "eta1", "nohf", "noqd"}
 
 
+def test_restrict_seeds_per_method_keeps_each_methods_own_seeds():
+    cfg = C.load("config/long.yaml")
+    cfg["restrict"] = {"seeds": {"gcivl": [0, 1, 2], "hiql": ["0", "1"], "qrl": [0]}}  # --config passes strings
+    C.check_semantics(cfg)
+    kept = {(c.method, c.seed) for c in C.cells(cfg)}
+    assert kept == {("gcivl", 0), ("gcivl", 1), ("gcivl", 2), ("hiql", 0), ("hiql", 1), ("qrl", 0)}  # no cgcivl
+    for bad, message in (({"dqn": [0]}, "methods \\['dqn'\\] not in"), ({"qrl": [7]}, "\\[7\\] not in"),
+                         ({"qrl": ["x"]}, "restrict.seeds.qrl: \\['x'\\] are not")):
+        cfg["restrict"] = {"seeds": bad}
+        with pytest.raises(C.ConfigError, match=message):
+            C.check_semantics(cfg)
+
+
 def test_long_scale_is_the_papers_steps_on_the_large_stitch_row():
     cfg = C.load("config/long.yaml")
     cells = C.cells(cfg)

@@ -75,7 +75,7 @@ def test_bold_within_95_percent_of_the_row_best(tmp_path):
     assert bold["gcivl"] and bold["hiql"] and not bold["qrl"] and not bold["gcbc"]
     assert not bold["cgcivl"]  # not run: never bold
     md = (tmp_path / "t1.md").read_text()
-    assert "**50.0 ± 0.0** (12 ± 6, +38.0)" in md and "| 47.0 ± 0.0 (84 ± 15, -37.0)" in md
+    assert "**50.0, 1 seed** (12 ± 6, +38.0)" in md and "| 47.0, 1 seed (84 ± 15, -37.0)" in md  # no spread
 
 
 def test_all_zero_row_has_no_bold(tmp_path):

@@ -148,6 +148,13 @@ def _bold_md(text: str, bold: bool) -> str:
     return f"**{text}**" if bold else text
 
 
+def _ours(row, pm: str) -> str:
+    """Mean ± std over seeds; a cell of one seed has no spread and says so."""
+    if row.n_seeds == 1:
+        return f"{row.success_mean:.1f}, 1 seed"
+    return f"{row.success_mean:.1f}{pm}{row.success_std:.1f}"
+
+
 def _cell_md(row) -> str:
     if row.row == "average":
         ours = "not run" if row.status != "run" else f"{row.success_mean:.1f}"
@@ -155,7 +162,7 @@ def _cell_md(row) -> str:
     paper = f"{row.paper_mean:.0f} ± {row.paper_std:.0f}"
     if row.status != "run":
         return f"not run ({paper})"
-    ours = _bold_md(f"{row.success_mean:.1f} ± {row.success_std:.1f}", row.bold)
+    ours = _bold_md(_ours(row, " ± "), row.bold)
     return f"{ours} ({paper}, {row.diff:+.1f})"
 
 
@@ -163,8 +170,8 @@ def _label(row) -> str:
     return "average performance" if row.row == "average" else row.dataset
 
 
-TABLE_NOTE = ("Success rate (%) over OGBench's five evaluation tasks: ours as mean ± std over seeds, then "
-              "(paper mean ± std, ours − paper). **Bold**: within 95% of the row's best among the cells run "
+TABLE_NOTE = ("Success rate (%) over OGBench's five evaluation tasks: ours as mean ± std over seeds (a cell "
+              "of one seed says so), then (paper mean ± std, ours − paper). **Bold**: within 95% of the row's best among the cells run "
               "here. Average rows: mean over the group's datasets (paper's average in brackets), only where "
               "every dataset of the group ran. Cells this config did not run say so.")
 IQM_NOTE = ("Interquartile mean of the runs' final success (%) per method, over every dataset it ran here, "
@@ -218,7 +225,7 @@ def _cell_tex(row) -> str:
         return f"{ours} ({row.paper_mean:.1f})"
     if row.status != "run":
         return f"-- ({row.paper_mean:.0f})"
-    ours = f"{row.success_mean:.1f}$\\pm${row.success_std:.1f}"
+    ours = _ours(row, "$\\pm$")
     if row.bold:
         ours = "\\textbf{" + ours + "}"
     return f"{ours} ({row.paper_mean:.0f})"

@@ -208,7 +208,13 @@ properties:
       methods: {type: array, minItems: 1, items: {type: string}}
       datasets: {type: array, minItems: 1, items: {type: string}}
       variants: {type: array, minItems: 1, items: {type: string}}
-      seeds: {type: array, minItems: 1, items: {type: [integer, string]}}
+      seeds:
+        description: a list, or a mapping method -> list (each method's seeds, e.g. the runs a cut kept)
+        oneOf:
+          - {type: array, minItems: 1, items: {type: [integer, string]}}
+          - type: object
+            minProperties: 1
+            additionalProperties: {type: array, minItems: 1, items: {type: [integer, string]}}
   figures:
     description: >
       the sweeps behind the paper's figures (each figure's training cells are planned by its rule);
