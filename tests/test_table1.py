@@ -161,6 +161,12 @@ def test_reports_read_committed_rows_as_they_read_the_parquet(tmp_path):
     from_parquet = write_table1(default_runs(evals, 2), out_prefix=tmp_path / "b" / "table1", title="t")
     pd.testing.assert_frame_equal(from_rows, from_parquet, atol=1e-4)
     assert (tmp_path / "a" / "table1.md").read_text() == (tmp_path / "b" / "table1.md").read_text()
+    for path, out in zip(evals, rows):  # rule run_json: the run's record beside its rows
+        out.with_suffix(".json").write_text(path.with_name("run.json").read_text())
+    write_provenance(rows, final_evals=2, config={"name": "x"}, out_dir=tmp_path / "p-rows")
+    write_provenance(evals, final_evals=2, config={"name": "x"}, out_dir=tmp_path / "p-parquet")
+    pd.testing.assert_frame_equal(pd.read_csv(tmp_path / "p-rows" / "runs.csv"),
+                                  pd.read_csv(tmp_path / "p-parquet" / "runs.csv"), atol=1e-4)
     # rows written with another number of final evaluations do not pass for this config's finals
     with pytest.raises(ValueError, match="another eval.final_evals"):
         load_finals(rows[:1], 3)

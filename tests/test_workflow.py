@@ -67,7 +67,7 @@ def test_dry_run_with_every_config(workdir, configfile):
 
 def test_long_scale_plans_its_row_curves_value_analysis_and_per_run_rows(workdir):
     out = snakemake(workdir, "-n", "--cores", "2", "all", "--configfile", "config/long.yaml").stdout
-    for job, count in (("train", 12), ("run_rows", 12), ("curves", 1), ("value_analysis", 4), ("analysis_rows", 4),
+    for job, count in (("train", 12), ("run_rows", 12), ("curves", 1), ("value_analysis", 4), ("analysis_rows", 4), ("run_json", 12),
                        ("section3_report", 1), ("table1", 1), ("reproduction", 1)):
         assert re.search(rf"^{job}\s+{count}$", out, re.M), job
     assert "paper_figs/long/runs/cgcivl/pointmaze-large-stitch-v0/default/seed2.csv" in out

@@ -5,11 +5,14 @@
     runs/<method>/<dataset>/<variant>/seed<k>.csv
                      one run's success (%) at every evaluation step, each row with the run's final success,
                      steps, timings, commit and config hash: small, so committed as each long run finishes
+    runs/<method>/<dataset>/<variant>/seed<k>.json
+                     a copy of the run's run.json beside them, for provenance once results/ is gone
     provenance.json  the config, the commits, package versions and machines the runs recorded, and their
                      summed compute time
 
-Read only from the runs' own files (eval.parquet and the run.json beside it), never from the config alone,
-so a report cannot claim a provenance its runs do not carry.
+Read only from the runs' own files (eval.parquet and the run.json beside it, or the committed rows and
+the copy of run.json beside them), never from the config alone, so a report cannot claim a provenance its
+runs do not carry.
 """
 from __future__ import annotations
 
@@ -19,24 +22,25 @@ from pathlib import Path
 import pandas as pd
 
 from cgcivl import io
-from cgcivl.results import final_successes, load_evals, run_curves
+from cgcivl.results import final_successes, is_run_rows, load_evals, load_finals, run_curves
 
 TIMINGS = ("wall_time_s", "compile_time_s", "train_time_s", "eval_time_s")
 KEYS = ["method", "dataset", "variant", "seed"]
 
 
-def run_record(eval_path) -> dict:
-    """run.json beside an eval.parquet; a run without one is not finished."""
-    path = Path(eval_path).with_name("run.json")
+def run_record(run_path) -> dict:
+    """The run.json of a run: beside its eval.parquet, or its copy beside its committed rows
+    (seed<k>.json by seed<k>.csv); a run without one is not finished."""
+    run_path = Path(run_path)
+    path = run_path.with_suffix(".json") if is_run_rows(run_path) else run_path.with_name("run.json")
     if not path.exists():
-        raise FileNotFoundError(f"{path}: missing; {eval_path} is not from a finished run")
+        raise FileNotFoundError(f"{path}: missing; {run_path} is not from a finished run")
     return json.loads(path.read_text())
 
 
-def runs_frame(evals: pd.DataFrame, records: list[dict], final_evals: int) -> pd.DataFrame:
-    """One row per run (`evals`: the runs' evaluation episodes, results.load_evals): its cell, final
+def runs_frame(success: pd.DataFrame, records: list[dict]) -> pd.DataFrame:
+    """One row per run (`success`: the runs' final success, results.final_successes): its cell, final
     success (%), train steps, timings and commit."""
-    success = final_successes(evals, final_evals)
     rows = []
     for record in records:
         rows.append({**{k: record["cell"][k] for k in KEYS},
@@ -51,7 +55,7 @@ def runs_frame(evals: pd.DataFrame, records: list[dict], final_evals: int) -> pd
 def write_run_rows(eval_path, final_evals: int, out) -> pd.DataFrame:
     """One finished run's tidy rows (its curve, with runs_frame's columns on every row), written atomically."""
     evals = load_evals([eval_path])
-    summary = runs_frame(evals, [run_record(eval_path)], final_evals)
+    summary = runs_frame(final_successes(evals, final_evals), [run_record(eval_path)])
     curve = run_curves(evals).rename(columns={"success": "success_at_step"})
     rows = curve.merge(summary, on=KEYS, how="left", validate="many_to_one")
     with io.atomic_path(Path(out)) as tmp:
@@ -90,11 +94,12 @@ def provenance(records: list[dict], config: dict) -> dict:
     }
 
 
-def write_provenance(eval_paths, final_evals: int, config: dict, out_dir) -> pd.DataFrame:
-    """runs.csv and provenance.json in out_dir, each written atomically."""
+def write_provenance(run_paths, final_evals: int, config: dict, out_dir) -> pd.DataFrame:
+    """runs.csv and provenance.json in out_dir, each written atomically (`run_paths`: eval.parquet files or
+    committed rows, each with its run.json as `run_record` finds it)."""
     out_dir = Path(out_dir)
-    records = [run_record(p) for p in eval_paths]  # read once, before anything is written
-    frame = runs_frame(load_evals(eval_paths), records, final_evals)
+    records = [run_record(p) for p in run_paths]  # read once, before anything is written
+    frame = runs_frame(load_finals(run_paths, final_evals), records)
     with io.atomic_path(out_dir / "runs.csv") as tmp:
         frame.to_csv(tmp, index=False, float_format="%.4f")
     io.save_json(out_dir / "provenance.json", provenance(records, config))

@@ -20,7 +20,7 @@ import pandas as pd
 from cgcivl import io
 from cgcivl.report import section3, table1
 from cgcivl.report.table1 import METHOD_LABELS, METHODS
-from cgcivl.results import final_successes, load_evals, seed_stats
+from cgcivl.results import load_finals, seed_stats
 
 SWEEP_TITLES = {"fig1": "Fig. 1: GCIVL under varying alpha", "fig4": "Fig. 4: CGCIVL under varying alpha",
                 "fig5": "Fig. 5: CGCIVL under varying eta", "fig6": "Fig. 6: ablations of CGCIVL"}
@@ -156,7 +156,7 @@ def reproduction_markdown(title: str, about: str, table1_csv, iqm_csv, curves_cs
                   "Success (%) at every evaluation, mean ± std over seeds (ddof 0), per dataset and method.", "",
                   *curve_lines(pd.read_csv(curves_csv))]
     for fig, paths in (sweeps or {}).items():
-        runs = final_successes(load_evals(paths), final_evals)
+        runs = load_finals(paths, final_evals)
         lines += [f"## {SWEEP_TITLES[fig]}", "",
                   f"Each point's final success (%, mean of the last {final_evals} evaluations) over its seeds, "
                   f"and Table 1's cell of the same method and dataset.", "", *sweep_lines(runs, frame), ""]

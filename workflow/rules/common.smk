@@ -69,6 +69,15 @@ def run_rows_input(w):
     return {"eval": f"{run_dir}/eval.parquet", "run": f"{run_dir}/run.json"}
 
 
+def run_json_input(w):
+    """Rule run_json's input: the run's run.json, or nothing where a committed copy exists and the run's
+    committed rows stand for it."""
+    run_dir = f"runs/{w.method}/{w.dataset}/{w.variant}/seed{w.seed}"
+    if Path(f"{FIGS}/{run_dir}.json").exists() and committed_rows_stand(w):
+        return []
+    return [f"{RESULTS}/{run_dir}/run.json"]
+
+
 def analysis_rows_input(w):
     """Rule analysis_rows' input: the run's section3.csv, or nothing where a committed copy exists, the
     run's section3.csv is not here and the run's committed rows stand for it (the analysis is of that run)."""
@@ -84,6 +93,12 @@ def run_record(cell):
     (report.run_rows), those rows (written by run_rows). Committed rows outlive results/ and the machine: a run
     with rows is not trained again for a report, and a run without them is trained."""
     return f"{FIGS}/{cell.run_dir}.csv" if RUN_ROWS else f"{RESULTS}/{cell.run_dir}/eval.parquet"
+
+
+def run_json_record(cell):
+    """What rule provenance reads of a run's record: its run.json, or the committed copy beside its rows
+    (written by run_json) where the config commits run rows."""
+    return f"{FIGS}/{cell.run_dir}.json" if RUN_ROWS else f"{RESULTS}/{cell.run_dir}/run.json"
 
 
 def analysis_record(cell):

@@ -34,8 +34,8 @@ rule provenance:
     # Every run the tables and figures read (Table 1's cells and the figures'), one row each, and what
     # those runs recorded of themselves: config, commits, package versions, machines, compute time.
     input:
-        evals=[f"{RESULTS}/{cell.run_dir}/eval.parquet" for cell in REPORTED_CELLS],
-        runs=[f"{RESULTS}/{cell.run_dir}/run.json" for cell in REPORTED_CELLS],
+        evals=[run_record(cell) for cell in REPORTED_CELLS],
+        runs=[run_json_record(cell) for cell in REPORTED_CELLS],
     output:
         runs=report_item(f"{FIGS}/runs.csv", "provenance", "Provenance", "every run", format="CSV"),
         provenance=report_item(f"{FIGS}/provenance.json", "provenance", "Provenance", "what runs recorded",
@@ -71,7 +71,23 @@ rule run_rows:
         "../scripts/run_rows.py"
 
 
-SWEEP_EVALS = {fig: [f"{RESULTS}/{cell.run_dir}/eval.parquet" for cell in C.figure_cells(config, fig)]
+rule run_json:
+    # One finished run's run.json, copied beside its rows (config report.run_rows): what rule provenance
+    # reads of a run whose results/ are gone. It stands for the run while its rows do (`run_json_input`).
+    input:
+        run_json_input,
+    output:
+        f"{FIGS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}.json",
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+        gpu=0,
+    shell:
+        "cp {input} {output}.tmp-$$ && mv {output}.tmp-$$ {output}"
+
+
+SWEEP_EVALS = {fig: [run_record(cell) for cell in C.figure_cells(config, fig)]
                for fig in ("fig1", "fig4", "fig5", "fig6") if fig in FIGURE_RULES}  # each sweep's runs
 PREVIOUS = config["report"].get("previous")  # an earlier Table 1 to set beside this one (before/after)
 REPORTED_DATASETS = sorted({cell.dataset for cell in REPORTED_CELLS})
