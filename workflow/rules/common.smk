@@ -96,7 +96,7 @@ def run_record(cell):
 
 
 def run_json_record(cell):
-    """What rule provenance reads of a run's record: its run.json, or the committed copy beside its rows
+    """What provenance reads of a run's record: its run.json, or the committed copy beside its rows
     (written by run_json) where the config commits run rows."""
     return f"{FIGS}/{cell.run_dir}.json" if RUN_ROWS else f"{RESULTS}/{cell.run_dir}/run.json"
 
