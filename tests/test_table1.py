@@ -184,6 +184,15 @@ def test_committed_rows_stand_for_their_run_only_while_it_is_absent_and_its_conf
     path.unlink()
     assert rows_stand_for_run(rows, path, "h")
     assert not rows_stand_for_run(rows, path, "other")  # made with other hyperparameters: stale
+    # Where they stand, rule run_rows (should Snakemake run it) checks them and leaves them as they are.
+    from cgcivl.report.provenance import keep_or_copy_record, keep_or_write_run_rows
+    before = rows.read_bytes()
+    keep_or_write_run_rows(None, 1, rows)
+    assert rows.read_bytes() == before
+    keep_or_copy_record(rows, tmp_path / "copy.csv")
+    assert (tmp_path / "copy.csv").read_bytes() == before
+    with pytest.raises(FileNotFoundError, match="no committed copy"):
+        keep_or_copy_record(None, tmp_path / "absent.json")
 
 
 def test_provenance_refuses_an_unfinished_run(tmp_path):

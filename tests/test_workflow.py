@@ -89,6 +89,7 @@ def test_committed_run_rows_stand_for_runs_no_longer_here(tmp_path):
         path = root / "paper_figs" / "long" / f"{cell.run_dir}.csv"
         path.parent.mkdir(parents=True, exist_ok=True)
         rows.to_csv(path, index=False)
+        os.utime(path, (0, 0))  # older than the workflow's files, as a checkout may leave them
     out = snakemake(root, "-n", "--cores", "2", "table1", "curves", "--configfile", "config/long.yaml").stdout
     assert re.search(r"^train\s+10$", out, re.M) and re.search(r"^run_rows\s+10$", out, re.M)
     assert "runs/gcivl/pointmaze-large-stitch-v0/default/seed0/" not in out

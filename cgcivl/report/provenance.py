@@ -22,7 +22,7 @@ from pathlib import Path
 import pandas as pd
 
 from cgcivl import io
-from cgcivl.results import final_successes, is_run_rows, load_evals, load_finals, run_curves
+from cgcivl.results import final_successes, is_run_rows, load_evals, load_finals, read_run_rows, run_curves
 
 TIMINGS = ("wall_time_s", "compile_time_s", "train_time_s", "eval_time_s")
 KEYS = ["method", "dataset", "variant", "seed"]
@@ -61,6 +61,27 @@ def write_run_rows(eval_path, final_evals: int, out) -> pd.DataFrame:
     with io.atomic_path(Path(out)) as tmp:
         rows.to_csv(tmp, index=False, float_format="%.4f")
     return rows
+
+
+def keep_or_write_run_rows(eval_path, final_evals: int, out) -> None:
+    """Rule run_rows: a finished run's rows from its eval.parquet, or, where committed rows stand for the
+    run (`eval_path` None: the rule then has no input), those rows checked and kept as they are. Snakemake
+    may still run the rule there (its recorded input set changed when results/ went), so that case must
+    leave the committed file intact (the rule marks it update(): not deleted before the job)."""
+    if eval_path is None:
+        read_run_rows(out)
+    else:
+        write_run_rows(eval_path, final_evals, out)
+
+
+def keep_or_copy_record(source, out) -> None:
+    """Rules run_json and analysis_rows: a run's record copied atomically beside its rows, or, where the
+    committed copy stands for the run (`source` None), kept as it is (as `keep_or_write_run_rows`)."""
+    if source is None:
+        if not Path(out).exists():
+            raise FileNotFoundError(f"{out}: no committed copy, and no run to copy it from")
+    else:
+        io.save_bytes(out, Path(source).read_bytes())
 
 
 def rows_stand_for_run(rows_path, eval_path, config_hash: str) -> bool:

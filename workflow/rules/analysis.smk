@@ -68,14 +68,14 @@ rule analysis_rows:
     input:
         analysis_rows_input,
     output:
-        f"{FIGS}/analysis/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}.csv",
+        update(f"{FIGS}/analysis/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}.csv"),
     threads: 1
     resources:
         mem_mb=500,
         runtime=5,
         gpu=0,
-    shell:
-        "cp {input} {output}.tmp-$$ && mv {output}.tmp-$$ {output}"
+    run:
+        keep_or_copy_record(input[0] if input else None, output[0])
 
 
 rule section3_report:

@@ -56,10 +56,12 @@ rule run_rows:
     # One finished run's tidy rows (its curve, final success, timings, commit, config hash): small enough to
     # commit as each run of a long config finishes (config report.run_rows), before the whole table exists.
     # Where the rows are committed and the run is not here, they stand for it (`run_rows_input`).
+    # The committed file is update(): never deleted before the job, which only checks it where it stands.
+    # A `run:` call, not a script, as a script newer than committed rows (any checkout) re-triggers a rule.
     input:
         unpack(run_rows_input),
     output:
-        f"{FIGS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}.csv",
+        update(f"{FIGS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}.csv"),
     params:
         final_evals=config["eval"]["final_evals"],
     threads: 1
@@ -67,8 +69,8 @@ rule run_rows:
         mem_mb=1000,
         runtime=5,
         gpu=0,
-    script:
-        "../scripts/run_rows.py"
+    run:
+        keep_or_write_run_rows(input.get("eval"), params.final_evals, output[0])
 
 
 rule run_json:
@@ -77,14 +79,14 @@ rule run_json:
     input:
         run_json_input,
     output:
-        f"{FIGS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}.json",
+        update(f"{FIGS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}.json"),
     threads: 1
     resources:
         mem_mb=500,
         runtime=5,
         gpu=0,
-    shell:
-        "cp {input} {output}.tmp-$$ && mv {output}.tmp-$$ {output}"
+    run:
+        keep_or_copy_record(input[0] if input else None, output[0])
 
 
 SWEEP_EVALS = {fig: [run_record(cell) for cell in C.figure_cells(config, fig)]
