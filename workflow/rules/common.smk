@@ -55,9 +55,9 @@ RUN_ROWS = config["report"]["run_rows"]
 
 def committed_rows_stand(w):
     """Whether run w's committed rows stand for it (cgcivl.report.provenance.rows_stand_for_run)."""
-    run_dir = f"runs/{w.method}/{w.dataset}/{w.variant}/seed{w.seed}"
-    return rows_stand_for_run(f"{FIGS}/{run_dir}.csv", f"{RESULTS}/{run_dir}/eval.parquet",
-                              C.digest(C.resolve(config, cell_of(w))))
+    cell = cell_of(w)
+    return rows_stand_for_run(f"{FIGS}/{cell.run_dir}.csv", f"{RESULTS}/{cell.run_dir}/eval.parquet",
+                              C.digest(C.resolve(config, cell)))
 
 
 def run_rows_input(w):
@@ -65,14 +65,14 @@ def run_rows_input(w):
     for it, so that the run is not trained again."""
     if committed_rows_stand(w):
         return {}
-    run_dir = f"{RESULTS}/runs/{w.method}/{w.dataset}/{w.variant}/seed{w.seed}"
+    run_dir = f"{RESULTS}/{cell_of(w).run_dir}"
     return {"eval": f"{run_dir}/eval.parquet", "run": f"{run_dir}/run.json"}
 
 
 def run_json_input(w):
     """Rule run_json's input: the run's run.json, or nothing where a committed copy exists and the run's
     committed rows stand for it."""
-    run_dir = f"runs/{w.method}/{w.dataset}/{w.variant}/seed{w.seed}"
+    run_dir = cell_of(w).run_dir
     if Path(f"{FIGS}/{run_dir}.json").exists() and committed_rows_stand(w):
         return []
     return [f"{RESULTS}/{run_dir}/run.json"]
@@ -81,9 +81,9 @@ def run_json_input(w):
 def analysis_rows_input(w):
     """Rule analysis_rows' input: the run's section3.csv, or nothing where a committed copy exists, the
     run's section3.csv is not here and the run's committed rows stand for it (the analysis is of that run)."""
-    section3 = f"{RESULTS}/analysis/{w.method}/{w.dataset}/{w.variant}/seed{w.seed}/section3.csv"
-    copy = Path(f"{FIGS}/analysis/{w.method}/{w.dataset}/{w.variant}/seed{w.seed}.csv")
-    if copy.exists() and not Path(section3).exists() and committed_rows_stand(w):
+    cell = cell_of(w)
+    section3 = analysis_path(cell)
+    if Path(committed_analysis(cell)).exists() and not Path(section3).exists() and committed_rows_stand(w):
         return []
     return [section3]
 
@@ -101,11 +101,14 @@ def run_json_record(cell):
     return f"{FIGS}/{cell.run_dir}.json" if RUN_ROWS else f"{RESULTS}/{cell.run_dir}/run.json"
 
 
+def committed_analysis(cell):
+    return f"{FIGS}/analysis/{cell.method}/{cell.dataset}/{cell.variant}/seed{cell.seed}.csv"
+
+
 def analysis_record(cell):
     """What section3_report reads of a run's value analysis: its section3.csv, or its committed copy
     (written by analysis_rows) where the config commits run rows, for the reason `run_record` gives."""
-    committed = f"{FIGS}/analysis/{cell.method}/{cell.dataset}/{cell.variant}/seed{cell.seed}.csv"
-    return committed if RUN_ROWS else analysis_path(cell)
+    return committed_analysis(cell) if RUN_ROWS else analysis_path(cell)
 
 
 # used by figures.smk
