@@ -138,9 +138,8 @@ def check_semantics(cfg: dict) -> None:
         )
     rule = restriction(cfg)
     per_method = rule.get("seeds") if isinstance(rule.get("seeds"), dict) else {}
-    if sorted(set(per_method) - set(cfg["methods"])):
-        raise ConfigError(f"restrict.seeds: methods {sorted(set(per_method) - set(cfg['methods']))} not in the "
-                          f"config's methods {cfg['methods']}")
+    if unknown_methods := sorted(set(per_method) - set(cfg["methods"])):
+        raise ConfigError(f"restrict.seeds: methods {unknown_methods} not in the config's methods {cfg['methods']}")
     for key, chosen in rule.items():
         if key == "seeds" and per_method:
             chosen = set().union(*per_method.values())

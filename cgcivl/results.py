@@ -19,6 +19,7 @@ import pandas as pd
 from cgcivl import io
 
 
+RUN_KEYS = ["method", "dataset", "variant", "seed"]  # what names a run
 EVAL_COLUMNS = ["method", "dataset", "variant", "seed", "step", "task_id", "episode", "success", "episode_length"]
 
 
@@ -38,15 +39,14 @@ def load_evals(paths) -> pd.DataFrame:
 
 def final_successes(evals: pd.DataFrame, final_evals: int) -> pd.DataFrame:
     """One row per run: method, dataset, variant, seed, success (percent)."""
-    keys = ["method", "dataset", "variant", "seed"]
-    rows = [{**dict(zip(keys, k)), "success": 100.0 * final_success(g, final_evals)}
-            for k, g in evals.groupby(keys, sort=True)]
-    return pd.DataFrame(rows, columns=keys + ["success"])
+    rows = [{**dict(zip(RUN_KEYS, k)), "success": 100.0 * final_success(g, final_evals)}
+            for k, g in evals.groupby(RUN_KEYS, sort=True)]
+    return pd.DataFrame(rows, columns=RUN_KEYS + ["success"])
 
 
 def run_curves(evals: pd.DataFrame) -> pd.DataFrame:
     """One row per (run, evaluation step): success in percent, tasks weighted equally."""
-    keys = ["method", "dataset", "variant", "seed", "step"]
+    keys = [*RUN_KEYS, "step"]
     per_task = evals.groupby(keys + ["task_id"])["success"].mean()
     return (100.0 * per_task.groupby(keys).mean()).rename("success").reset_index()
 
@@ -65,7 +65,6 @@ def learning_curves(evals: pd.DataFrame) -> pd.DataFrame:
     return seed_stats(run_curves(evals))
 
 
-RUN_KEYS = ["method", "dataset", "variant", "seed"]
 ROW_COLUMNS = [*RUN_KEYS, "step", "success_at_step", "success"]  # what the reports read of a run's rows
 
 

@@ -22,10 +22,9 @@ from pathlib import Path
 import pandas as pd
 
 from cgcivl import io
-from cgcivl.results import final_successes, is_run_rows, load_evals, load_finals, read_run_rows, run_curves
+from cgcivl.results import RUN_KEYS, final_successes, is_run_rows, load_evals, load_finals, read_run_rows, run_curves
 
 TIMINGS = ("wall_time_s", "compile_time_s", "train_time_s", "eval_time_s")
-KEYS = ["method", "dataset", "variant", "seed"]
 
 
 def run_record(run_path) -> dict:
@@ -43,13 +42,13 @@ def runs_frame(success: pd.DataFrame, records: list[dict]) -> pd.DataFrame:
     success (%), train steps, timings and commit."""
     rows = []
     for record in records:
-        rows.append({**{k: record["cell"][k] for k in KEYS},
+        rows.append({**{k: record["cell"][k] for k in RUN_KEYS},
                      "train_steps": record["hyperparameters"]["train_steps"],
                      **{k: record[k] for k in TIMINGS},
                      "git_commit": record["git_commit"], "config_hash": record["config_hash"]})
-    meta = pd.DataFrame(rows, columns=KEYS + ["train_steps", *TIMINGS, "git_commit", "config_hash"])
-    frame = success.merge(meta, on=KEYS, how="outer", validate="one_to_one")
-    return frame.sort_values(KEYS).reset_index(drop=True)
+    meta = pd.DataFrame(rows, columns=RUN_KEYS + ["train_steps", *TIMINGS, "git_commit", "config_hash"])
+    frame = success.merge(meta, on=RUN_KEYS, how="outer", validate="one_to_one")
+    return frame.sort_values(RUN_KEYS).reset_index(drop=True)
 
 
 def write_run_rows(eval_path, final_evals: int, out) -> pd.DataFrame:
@@ -57,7 +56,7 @@ def write_run_rows(eval_path, final_evals: int, out) -> pd.DataFrame:
     evals = load_evals([eval_path])
     summary = runs_frame(final_successes(evals, final_evals), [run_record(eval_path)])
     curve = run_curves(evals).rename(columns={"success": "success_at_step"})
-    rows = curve.merge(summary, on=KEYS, how="left", validate="many_to_one")
+    rows = curve.merge(summary, on=RUN_KEYS, how="left", validate="many_to_one")
     with io.atomic_path(Path(out)) as tmp:
         rows.to_csv(tmp, index=False, float_format="%.4f")
     return rows
