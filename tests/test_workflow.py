@@ -73,6 +73,18 @@ def test_long_scale_plans_its_row_curves_value_analysis_and_per_run_rows(workdir
     assert "paper_figs/long/runs/cgcivl/pointmaze-large-stitch-v0/default/seed2.csv" in out
 
 
+def test_run_records_overlay_makes_the_default_run_commit_its_records_and_keeps_the_rest(workdir):
+    # How our own default run outlives a machine session; a user's default run writes no records.
+    one_seed = ["-n", "--cores", "2", "--config", "restrict={seeds: [0]}", "--configfile", "config/config.yaml"]
+    plain = snakemake(workdir, *one_seed, "--", "reproduction").stdout
+    overlaid = snakemake(workdir, *one_seed, "config/run-records.yaml", "--", "reproduction").stdout
+    assert re.search(r"^train\s+74$", plain, re.M) and not re.search(r"^run_(rows|json)\s", plain, re.M)
+    for job in ("train", "run_rows", "run_json"):  # 42 Table 1 runs and 32 sweep points, 1 seed each
+        assert re.search(rf"^{job}\s+74$", overlaid, re.M), job
+    for out in (plain, overlaid):  # the default's report.previous survives the overlay's report key
+        assert "paper_figs/default/before-fix/table1.csv" in out
+
+
 def test_committed_run_rows_stand_for_runs_no_longer_here(tmp_path):
     # A long config's finished runs are committed as rows (results/ does not outlive the machine): the row
     # and figure read them and train only the runs without rows, or with rows of other hyperparameters.
