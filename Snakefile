@@ -20,7 +20,7 @@ if not workflow.overwrite_configfiles:
 validate(config, str(Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml"))
 
 from cgcivl import config as C  # noqa: E402
-from cgcivl.report.provenance import keep_or_copy_record, keep_or_write_run_rows, rows_stand_for_run  # noqa: E402
+from cgcivl.report.provenance import rows_stand_for_run  # noqa: E402
 
 try:
     C.check_semantics(config)

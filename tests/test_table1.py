@@ -184,15 +184,16 @@ def test_committed_rows_stand_for_their_run_only_while_it_is_absent_and_its_conf
     path.unlink()
     assert rows_stand_for_run(rows, path, "h")
     assert not rows_stand_for_run(rows, path, "other")  # made with other hyperparameters: stale
-    # Where they stand, rule run_rows (should Snakemake run it) checks them and leaves them as they are.
-    from cgcivl.report.provenance import keep_or_copy_record, keep_or_write_run_rows
+    # Where they stand, rules run_rows and run_json (should Snakemake run them) check them and leave them as
+    # they are: their shell commands, which pass a rule's absent input as an empty value.
+    from cgcivl.report.provenance import main as record
     before = rows.read_bytes()
-    keep_or_write_run_rows(None, 1, rows)
+    assert record(["keep-rows", str(rows), "--final-evals", "1", "--eval="]) == 0
     assert rows.read_bytes() == before
-    keep_or_copy_record(rows, tmp_path / "copy.csv")
+    assert record(["keep-copy", str(tmp_path / "copy.csv"), f"--source={rows}"]) == 0
     assert (tmp_path / "copy.csv").read_bytes() == before
     with pytest.raises(FileNotFoundError, match="no committed copy"):
-        keep_or_copy_record(None, tmp_path / "absent.json")
+        record(["keep-copy", str(tmp_path / "absent.json"), "--source="])
 
 
 def test_provenance_refuses_an_unfinished_run(tmp_path):

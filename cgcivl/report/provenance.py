@@ -16,7 +16,9 @@ runs do not carry.
 """
 from __future__ import annotations
 
+import argparse
 import json
+import sys
 from pathlib import Path
 
 import pandas as pd
@@ -124,3 +126,27 @@ def write_provenance(run_paths, final_evals: int, config: dict, out_dir) -> pd.D
         frame.to_csv(tmp, index=False, float_format="%.4f")
     io.save_json(out_dir / "provenance.json", provenance(records, config))
     return frame
+
+
+def main(argv=None) -> int:
+    """Rules run_rows, run_json and analysis_rows, as one shell command each: a `run:` block would be a new
+    Snakemake process per job, parsing the whole workflow again (~8 s, for a copy that takes milliseconds)."""
+    parser = argparse.ArgumentParser(description="Write, or keep where it stands, one run's committed record.")
+    commands = parser.add_subparsers(dest="command", required=True)
+    rows = commands.add_parser("keep-rows", help="its tidy rows, from its eval.parquet (keep_or_write_run_rows)")
+    rows.add_argument("out")
+    rows.add_argument("--final-evals", type=int, required=True)
+    rows.add_argument("--eval", help="the run's eval.parquet; absent: committed rows stand for the run")
+    copy = commands.add_parser("keep-copy", help="a copy of one of its files (keep_or_copy_record)")
+    copy.add_argument("out")
+    copy.add_argument("--source", help="the file to copy; absent: the committed copy stands for the run")
+    args = parser.parse_args(argv)
+    if args.command == "keep-rows":  # an empty value (a rule without input) is an absent one
+        keep_or_write_run_rows(args.eval or None, args.final_evals, args.out)
+    else:
+        keep_or_copy_record(args.source or None, args.out)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -65,6 +65,7 @@ rule selection:
 rule analysis_rows:
     # One run's value analysis, copied where a config that commits run rows (report.run_rows) keeps it: the
     # analysis needs the run's parameters, which do not outlive the machine; its summary is small.
+    localrule: True  # a copy: on the host, not a cluster job
     input:
         analysis_rows_input,
     output:
@@ -74,8 +75,11 @@ rule analysis_rows:
         mem_mb=500,
         runtime=5,
         gpu=0,
-    run:
-        keep_or_copy_record(input[0] if input else None, output[0])
+    params:
+        source=lambda w, input: input[0] if input else "",
+        python=sys.executable,
+    shell:
+        "{params.python} -m cgcivl.report.provenance keep-copy {output:q} --source={params.source:q}"
 
 
 rule section3_report:

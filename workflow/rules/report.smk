@@ -57,25 +57,30 @@ rule run_rows:
     # commit as each run of a long config finishes (config report.run_rows), before the whole table exists.
     # Where the rows are committed and the run is not here, they stand for it (`run_rows_input`).
     # The committed file is update(): never deleted before the job, which only checks it where it stands.
-    # A `run:` call, not a script, as a script newer than committed rows (any checkout) re-triggers a rule.
+    # A shell command, not a script, as a script newer than committed rows (any checkout) re-triggers a rule.
+    localrule: True  # a small CSV or a copy: on the host, not a cluster job
     input:
         unpack(run_rows_input),
     output:
         update(f"{FIGS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}.csv"),
     params:
         final_evals=config["eval"]["final_evals"],
+        eval=lambda w, input: input.get("eval", ""),
+        python=sys.executable,
     threads: 1
     resources:
         mem_mb=1000,
         runtime=5,
         gpu=0,
-    run:
-        keep_or_write_run_rows(input.get("eval"), params.final_evals, output[0])
+    shell:
+        "{params.python} -m cgcivl.report.provenance keep-rows {output:q} --final-evals {params.final_evals}"
+        " --eval={params.eval:q}"
 
 
 rule run_json:
     # One finished run's run.json, copied beside its rows (config report.run_rows): what rule provenance
     # reads of a run whose results/ are gone. It stands for the run while its rows do (`run_json_input`).
+    localrule: True  # a small CSV or a copy: on the host, not a cluster job
     input:
         run_json_input,
     output:
@@ -85,8 +90,11 @@ rule run_json:
         mem_mb=500,
         runtime=5,
         gpu=0,
-    run:
-        keep_or_copy_record(input[0] if input else None, output[0])
+    params:
+        source=lambda w, input: input[0] if input else "",
+        python=sys.executable,
+    shell:
+        "{params.python} -m cgcivl.report.provenance keep-copy {output:q} --source={params.source:q}"
 
 
 SWEEP_EVALS = {fig: [run_record(cell) for cell in C.figure_cells(config, fig)]
