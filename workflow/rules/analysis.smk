@@ -79,7 +79,7 @@ rule analysis_rows:
         source=lambda w, input: input[0] if input else "",
         python=sys.executable,
     shell:
-        "{params.python} -m cgcivl.report.provenance keep-copy {output:q} --source={params.source:q}"
+        "{params.python:q} -m cgcivl.report.provenance keep-copy {output:q} --source={params.source:q}"
 
 
 rule section3_report:

@@ -73,7 +73,7 @@ rule run_rows:
         runtime=5,
         gpu=0,
     shell:
-        "{params.python} -m cgcivl.report.provenance keep-rows {output:q} --final-evals {params.final_evals}"
+        "{params.python:q} -m cgcivl.report.provenance keep-rows {output:q} --final-evals {params.final_evals}"
         " --eval={params.eval:q}"
 
 
@@ -94,7 +94,7 @@ rule run_json:
         source=lambda w, input: input[0] if input else "",
         python=sys.executable,
     shell:
-        "{params.python} -m cgcivl.report.provenance keep-copy {output:q} --source={params.source:q}"
+        "{params.python:q} -m cgcivl.report.provenance keep-copy {output:q} --source={params.source:q}"
 
 
 SWEEP_EVALS = {fig: [run_record(cell) for cell in C.figure_cells(config, fig)]
