@@ -58,7 +58,7 @@ rule run_rows:
     # Where the rows are committed and the run is not here, they stand for it (`run_rows_input`).
     # The committed file is update(): never deleted before the job, which only checks it where it stands.
     # A shell command, not a script, as a script newer than committed rows (any checkout) re-triggers a rule.
-    localrule: True  # a small CSV or a copy: on the host, not a cluster job
+    localrule: True  # a small CSV: on the host, not a cluster job
     input:
         unpack(run_rows_input),
     output:
@@ -80,7 +80,7 @@ rule run_rows:
 rule run_json:
     # One finished run's run.json, copied beside its rows (config report.run_rows): what rule provenance
     # reads of a run whose results/ are gone. It stands for the run while its rows do (`run_json_input`).
-    localrule: True  # a small CSV or a copy: on the host, not a cluster job
+    localrule: True  # a copy: on the host, not a cluster job
     input:
         run_json_input,
     output:
