@@ -20,7 +20,7 @@ from cgcivl import io
 
 
 RUN_KEYS = ["method", "dataset", "variant", "seed"]  # what names a run
-EVAL_COLUMNS = ["method", "dataset", "variant", "seed", "step", "task_id", "episode", "success", "episode_length"]
+EVAL_COLUMNS = RUN_KEYS + ["step", "task_id", "episode", "success", "episode_length"]
 
 
 def final_success(eval_frame: pd.DataFrame, final_evals: int) -> float:

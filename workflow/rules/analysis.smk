@@ -76,10 +76,10 @@ rule analysis_rows:
         runtime=5,
         gpu=0,
     params:
-        source=lambda w, input: input[0] if input else "",
+        source=copy_source,
         python=sys.executable,
     shell:
-        "{params.python:q} -m cgcivl.report.provenance keep-copy {output:q} --source={params.source:q}"
+        KEEP_COPY
 
 
 rule section3_report:

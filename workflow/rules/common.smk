@@ -88,6 +88,15 @@ def analysis_rows_input(w):
     return [section3]
 
 
+# Rules run_json and analysis_rows: a run's file copied beside its rows, or the committed copy kept where it
+# stands (no input: an empty --source).
+KEEP_COPY = "{params.python:q} -m cgcivl.report.provenance keep-copy {output:q} --source={params.source:q}"
+
+
+def copy_source(w, input):
+    return input[0] if input else ""
+
+
 def run_record(cell):
     """What a report reads of a run: its eval.parquet, or, where the config commits each run's rows
     (report.run_rows), those rows (written by run_rows). Committed rows outlive results/ and the machine: a run

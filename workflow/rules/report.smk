@@ -91,10 +91,10 @@ rule run_json:
         runtime=5,
         gpu=0,
     params:
-        source=lambda w, input: input[0] if input else "",
+        source=copy_source,
         python=sys.executable,
     shell:
-        "{params.python:q} -m cgcivl.report.provenance keep-copy {output:q} --source={params.source:q}"
+        KEEP_COPY
 
 
 SWEEP_EVALS = {fig: [run_record(cell) for cell in C.figure_cells(config, fig)]
