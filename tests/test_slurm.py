@@ -63,6 +63,16 @@ def _munge_works() -> bool:
     return enc.returncode == 0 and subprocess.run(["unmunge"], input=enc.stdout, capture_output=True).returncode == 0
 
 
+def _is_test_cluster_conf(conf: Path) -> bool:
+    return "ClusterName=cgcivltest" in conf.read_text().splitlines()
+
+
+def _stop_test_cluster(conf: Path, env: dict) -> None:
+    subprocess.run(["scontrol", "shutdown"], env=env, capture_output=True)
+    subprocess.run(["pkill", "-f", f"slurmd -f {conf}"])
+    conf.unlink()
+
+
 @pytest.fixture(scope="module")
 def local_slurm(tmp_path_factory):
     d = tmp_path_factory.mktemp("slurm")
@@ -70,13 +80,19 @@ def local_slurm(tmp_path_factory):
     (d / "spool").mkdir()
     host = socket.gethostname().split(".")[0]
     # srun inside a job step reads the default path (the job's environment does not carry SLURM_CONF), so
-    # the test's config goes there, and only where no config exists: a real cluster's is never touched.
+    # the test's config goes there, and only where no config or only this test's exists: a real cluster's is
+    # never touched.
     conf = Path("/etc/slurm/slurm.conf")
-    if conf.exists():
+    if conf.exists() and not _is_test_cluster_conf(conf):
         pytest.skip(f"{conf} exists: not starting a test cluster over a configured SLURM")
+    if conf.exists():
+        # Left by a run of this test that was killed before its teardown: without taking it over, every
+        # later run would skip here and the SLURM path would go untested without anyone noticing.
+        _stop_test_cluster(conf, {**os.environ, "SLURM_CONF": str(conf)})
     conf.parent.mkdir(parents=True, exist_ok=True)
     conf.write_text(SLURM_CONF.format(host=host, d=d, cpus=os.cpu_count(), mem=_mem_mb()))
-    if not _munge_works():
+    started_munge = not _munge_works()
+    if started_munge:
         os.makedirs("/run/munge", exist_ok=True)
         subprocess.run(["munged", "--force"], check=True)
     env = {**os.environ, "SLURM_CONF": str(conf)}
@@ -92,9 +108,9 @@ def local_slurm(tmp_path_factory):
     try:
         yield env
     finally:
-        subprocess.run(["scontrol", "shutdown"], env=env)
-        subprocess.run(["pkill", "-f", f"slurmd -f {conf}"])
-        conf.unlink()
+        _stop_test_cluster(conf, env)
+        if started_munge:
+            subprocess.run(["pkill", "-x", "munged"])
 
 
 def test_slurm_profile_runs_a_restricted_smoke_config(local_slurm, tmp_path):
