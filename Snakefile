@@ -1,6 +1,7 @@
 # cgcivl: dataset generation -> training per cell -> evaluation -> Parquet -> Table 1.
 #   snakemake --cores 2 table1                                   (default scale, config/config.yaml)
 #   snakemake --cores 2 table1 --configfile config/smoke.yaml    (CI scale, minutes)
+import functools
 import sys
 from pathlib import Path
 

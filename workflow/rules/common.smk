@@ -56,8 +56,18 @@ RUN_ROWS = config["report"]["run_rows"]
 def committed_rows_stand(w):
     """Whether run w's committed rows stand for it (cgcivl.report.provenance.rows_stand_for_run)."""
     cell = cell_of(w)
-    return rows_stand_for_run(f"{FIGS}/{cell.run_dir}.csv", f"{RESULTS}/{cell.run_dir}/eval.parquet",
-                              C.digest(C.resolve(config, cell)))
+    rows, evals = Path(f"{FIGS}/{cell.run_dir}.csv"), Path(f"{RESULTS}/{cell.run_dir}/eval.parquet")
+    return _rows_stand(rows, _mtime(rows), evals, _mtime(evals), C.digest(C.resolve(config, cell)))
+
+
+@functools.lru_cache(maxsize=None)
+def _rows_stand(rows, rows_mtime, evals, evals_mtime, config_hash):
+    """rows_stand_for_run, once per state of the two files: three input functions ask it of each run."""
+    return rows_stand_for_run(rows, evals, config_hash)
+
+
+def _mtime(path):
+    return path.stat().st_mtime_ns if path.exists() else None
 
 
 def run_rows_input(w):
