@@ -21,7 +21,7 @@ import jsonschema
 import numpy as np
 import yaml
 
-from cgcivl.io import span
+from cgcivl.io import counted, span
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
 CONFIG_DIR = REPO_ROOT / "config"
@@ -385,19 +385,17 @@ def describe(cfg: dict, cells_: list[Cell]) -> str:
     if not cells_:
         return f"{cfg['name']} scale: no runs"
     hps = [resolve(cfg, cell) for cell in cells_]
-    def count(attr: str, what: str) -> str:
-        n = len({getattr(c, attr) for c in cells_})
-        return f"{n} {what}{'s' if n != 1 else ''}"
+    def count(attr: str) -> str:
+        return counted(len({getattr(c, attr) for c in cells_}), attr)
 
     seeds = sorted({c.seed for c in cells_})
-    return (f"{cfg['name']} scale: {count('method', 'method')}, {count('dataset', 'dataset')}, "
-            f"{count('variant', 'variant')}, seed{'s' if len(seeds) != 1 else ''} {', '.join(map(str, seeds))} "
-            f"({len(cells_)} run{'s' if len(cells_) != 1 else ''}); "
+    return (f"{cfg['name']} scale: {count('method')}, {count('dataset')}, {count('variant')}, "
+            f"seed{'s' if len(seeds) != 1 else ''} {', '.join(map(str, seeds))} ({counted(len(cells_), 'run')}); "
             f"{span((hp['train_steps'] for hp in hps), '{:,}')} gradient steps, "
             f"batch {span(hp['batch_size'] for hp in hps)}, "
             f"{span(hp['eval_episodes'] for hp in hps)} episodes per task on tasks "
             f"{', '.join(map(str, cfg['eval']['tasks']))}; a run's number is the mean of its last "
-            f"{cfg['eval']['final_evals']} evaluation{'s' if cfg['eval']['final_evals'] != 1 else ''}")
+            f"{counted(cfg['eval']['final_evals'], 'evaluation')}")
 
 
 def resolve(cfg: dict, cell: Cell) -> dict:

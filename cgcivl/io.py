@@ -174,3 +174,8 @@ def span(values, fmt: str = "{}") -> str:
     """The range of `values` for a caption: '128' where all are equal, else '64-256' (each by `fmt`)."""
     values = sorted(set(values))
     return fmt.format(values[0]) if len(values) == 1 else f"{fmt.format(values[0])}-{fmt.format(values[-1])}"
+
+
+def counted(n: int, noun: str) -> str:
+    """`n` of a regular noun for a caption or legend: '1 dataset', '3 datasets'."""
+    return f"{n} {noun}{'s' if n != 1 else ''}"

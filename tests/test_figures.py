@@ -107,5 +107,6 @@ def test_performance_profile_fractions_above_each_threshold(tmp_path):
 
 def test_titles_claim_an_interval_only_where_points_have_seeds_to_resample():
     assert figures._spread(pd.Series([1, 1])) == "1 seed per point, no interval"
+    assert (io.counted(1, "dataset"), io.counted(3, "dataset")) == ("1 dataset", "3 datasets")  # the legends
     assert figures._spread(pd.Series([3, 3])) == "3 seeds per point; shaded: 95% CI over seeds"
     assert "where a point has 2 or more" in figures._spread(pd.Series([1, 3]))

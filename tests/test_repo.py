@@ -1,4 +1,5 @@
 """The repository as a fresh clone sees it: no tracked file may depend on the machine that committed it."""
+import json
 import os
 import re
 import shutil
@@ -64,6 +65,37 @@ def test_the_detectors_find_what_they_look_for(tmp_path):
     entries = [(line.split()[0], line.split("\t", 1)[1]) for line in out.stdout.splitlines()]
     assert sorted(symlinks_leaving_the_repo(entries, tmp_path)) == ["up -> ../elsewhere",
                                                                     f"venv -> {root_home}.cache/venv"]
+
+
+def absolute_paths_in_json(obj) -> list[str]:
+    """Every string in a JSON document that is an absolute file path (a directory and a name at least):
+    what committed records must not carry, as it names the directories of the machine that wrote them,
+    whoever's and wherever the checkout (a clone elsewhere finds no home or own path in them to flag)."""
+    if isinstance(obj, dict):
+        return [p for v in obj.values() for p in absolute_paths_in_json(v)]
+    if isinstance(obj, list):
+        return [p for v in obj for p in absolute_paths_in_json(v)]
+    return [obj] if isinstance(obj, str) and ABSOLUTE_PATH.match(obj) else []
+
+
+ABSOLUTE_PATH = re.compile(r"^(/[^/\s]+){2,}$|^[A-Za-z]:\\")
+
+
+def test_the_json_path_detector_finds_absolute_paths_only():
+    record = {"dataset_path": "/srv/ci/checkout/results/d.npz", "cell": {"dataset": "pointmaze-large-navigate-v0"},
+              "list": ["results/default/datasets/d.npz", "C:\\data\\d.npz", "/", "a/b", "1/2 steps"],
+              "versions": {"python": "3.11.9"}, "url": "https://example.org/x/y"}
+    assert absolute_paths_in_json(record) == ["/srv/ci/checkout/results/d.npz", "C:\\data\\d.npz"]
+
+
+def test_no_tracked_json_records_an_absolute_path():
+    """Committed run records and provenance: every path in them is relative (rule run_json's copies)."""
+    offenders = {}
+    for mode, path in tracked_entries():
+        if mode != "120000" and path.endswith(".json") and (REPO / path).is_file():
+            if hits := absolute_paths_in_json(json.loads((REPO / path).read_text())):
+                offenders[path] = hits
+    assert offenders == {}
 
 
 def test_no_tracked_symlink_points_outside_the_repository():

@@ -196,6 +196,33 @@ def test_committed_rows_stand_for_their_run_only_while_it_is_absent_and_its_conf
         record(["keep-copy", str(tmp_path / "absent.json"), "--source="])
 
 
+def test_a_committed_run_record_names_its_dataset_within_the_checkout_not_on_this_machine(tmp_path):
+    """Rule run_json's copy of a run.json goes into git: the absolute dataset path the run recorded
+    (this machine's directories) becomes one relative to the checkout, or the file's name outside it."""
+    from cgcivl.report.provenance import main as record
+    from cgcivl.report.provenance import portable_record
+
+    root = tmp_path / "checkout"
+    inside = root / "results" / "default" / "datasets" / "pointmaze-large-navigate-v0.npz"
+    run = {"cell": {"seed": 0}, "dataset_path": str(inside), "wall_time_s": 1.5}
+    assert portable_record(run, root) == {**run, "dataset_path": "results/default/datasets/pointmaze-large-navigate-v0.npz"}
+    assert portable_record(run, root)["cell"] is run["cell"] and run["dataset_path"] == str(inside)  # not mutated
+    elsewhere = {**run, "dataset_path": str(tmp_path / "scratch" / "d.npz")}
+    assert portable_record(elsewhere, root)["dataset_path"] == "d.npz"
+    relative = {**run, "dataset_path": "results/x.npz"}
+    assert portable_record(relative, root) == relative
+    # the rule's shell command: the copy is the same record, but for that one path
+    root.mkdir()
+    source = tmp_path / "run.json"
+    io.save_json(source, run)
+    out = root / "paper_figs" / "seed0.json"
+    assert record(["keep-copy", str(out), f"--source={source}", f"--run-record-of={root}"]) == 0
+    copy = json.loads(out.read_text())
+    assert copy.pop("dataset_path") == "results/default/datasets/pointmaze-large-navigate-v0.npz"
+    assert str(tmp_path) not in out.read_text()
+    assert copy == {k: v for k, v in run.items() if k != "dataset_path"}
+
+
 def test_provenance_refuses_an_unfinished_run(tmp_path):
     path = synthetic_run(tmp_path, "gcivl", "pointmaze-medium-stitch-v0", 0, {10: [1] * 5})
     with pytest.raises(FileNotFoundError, match="run.json"):

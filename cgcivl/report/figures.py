@@ -152,7 +152,7 @@ def curves(eval_paths, spec, out_prefix, scale: str) -> list[Path]:
             mean = of_method.groupby("step").success.mean()
             seeds = of_method.seed.nunique()
             ax.plot(mean.index, mean.values, color=palette[method], lw=2.2, marker="o", ms=3.5,
-                    label=f"{method.upper()} ({seeds} seed{'s' if seeds != 1 else ''})")
+                    label=f"{method.upper()} ({io.counted(seeds, 'seed')})")
         ax.set(title=short_name(dataset), xlabel="gradient steps", ylabel="success rate (%)", ylim=(-2, 102))
         ax.legend(title=None, fontsize="small")
     fig.suptitle(f"Success vs gradient steps ({scale} scale; bold: mean over seeds, thin: each seed)")

@@ -75,14 +75,29 @@ def keep_or_write_run_rows(eval_path, final_evals: int, out) -> None:
         write_run_rows(eval_path, final_evals, out)
 
 
-def keep_or_copy_record(source, out) -> None:
+def portable_record(record: dict, root) -> dict:
+    """A run's record as it is committed: its dataset named relative to the checkout `root` (one outside
+    it by its file name) instead of the absolute path of the machine that trained it, which names that
+    machine's directories and means nothing in a clone elsewhere."""
+    path = Path(record["dataset_path"])
+    if not path.is_absolute():
+        return record
+    root = Path(root).resolve()
+    portable = path.relative_to(root) if path.is_relative_to(root) else Path(path.name)
+    return {**record, "dataset_path": portable.as_posix()}
+
+
+def keep_or_copy_record(source, out, root=None) -> None:
     """Rules run_json and analysis_rows: a run's record copied atomically beside its rows, or, where the
-    committed copy stands for the run (`source` None), kept as it is (as `keep_or_write_run_rows`)."""
+    committed copy stands for the run (`source` None), kept as it is (as `keep_or_write_run_rows`). With
+    `root` (rule run_json), the source is a run.json and its copy is made portable (`portable_record`)."""
     if source is None:
         if not Path(out).exists():
             raise FileNotFoundError(f"{out}: no committed copy, and no run to copy it from")
-    else:
+    elif root is None:
         io.save_bytes(out, Path(source).read_bytes())
+    else:
+        io.save_json(out, portable_record(json.loads(Path(source).read_text()), root))
 
 
 def rows_stand_for_run(rows_path, eval_path, config_hash: str) -> bool:
@@ -140,11 +155,13 @@ def main(argv=None) -> int:
     copy = commands.add_parser("keep-copy", help="a copy of one of its files (keep_or_copy_record)")
     copy.add_argument("out")
     copy.add_argument("--source", help="the file to copy; absent: the committed copy stands for the run")
+    copy.add_argument("--run-record-of", metavar="ROOT",
+                      help="the source is a run.json of a run in checkout ROOT: its copy names paths within ROOT")
     args = parser.parse_args(argv)
     if args.command == "keep-rows":  # an empty value (a rule without input) is an absent one
         keep_or_write_run_rows(args.eval or None, args.final_evals, args.out)
     else:
-        keep_or_copy_record(args.source or None, args.out)
+        keep_or_copy_record(args.source or None, args.out, args.run_record_of)
     return 0
 
 

@@ -66,6 +66,7 @@ rule analysis_rows:
     # One run's value analysis, copied where a config that commits run rows (report.run_rows) keeps it: the
     # analysis needs the run's parameters, which do not outlive the machine; its summary is small.
     localrule: True  # a copy: on the host, not a cluster job
+    priority: RECORD_PRIORITY
     input:
         analysis_rows_input,
     output:

@@ -98,6 +98,11 @@ def analysis_rows_input(w):
     return [section3]
 
 
+# Rules run_rows, run_json and analysis_rows: as soon as their run is done, before any train job that is
+# ready too. Snakemake otherwise prefers the jobs with the larger input (a train job's dataset), so a long
+# run's committable records would wait for all its training, and be lost with the machine.
+RECORD_PRIORITY = 10
+
 # Rules run_json and analysis_rows: a run's file copied beside its rows, or the committed copy kept where it
 # stands (no input: an empty --source).
 KEEP_COPY = "{params.python:q} -m cgcivl.report.provenance keep-copy {output:q} --source={params.source:q}"

@@ -59,6 +59,7 @@ rule run_rows:
     # The committed file is update(): never deleted before the job, which only checks it where it stands.
     # A shell command, not a script, as a script newer than committed rows (any checkout) re-triggers a rule.
     localrule: True  # a small CSV: on the host, not a cluster job
+    priority: RECORD_PRIORITY
     input:
         unpack(run_rows_input),
     output:
@@ -81,6 +82,7 @@ rule run_json:
     # One finished run's run.json, copied beside its rows (config report.run_rows): what rule provenance
     # reads of a run whose results/ are gone. It stands for the run while its rows do (`run_json_input`).
     localrule: True  # a copy: on the host, not a cluster job
+    priority: RECORD_PRIORITY
     input:
         run_json_input,
     output:
@@ -94,7 +96,7 @@ rule run_json:
         source=copy_source,
         python=sys.executable,
     shell:
-        KEEP_COPY
+        KEEP_COPY + " --run-record-of=."  # its dataset named within the checkout, the working directory
 
 
 SWEEP_EVALS = {fig: [run_record(cell) for cell in C.figure_cells(config, fig)]
