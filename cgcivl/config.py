@@ -147,6 +147,9 @@ def check_semantics(cfg: dict) -> None:
         unknown = sorted(chosen - configured, key=str)
         if unknown and key != "variants":  # figure sweeps add variants beyond cfg["variants"]
             raise ConfigError(f"restrict.{key}: {unknown} not in the config's {key} {sorted(configured, key=str)}")
+    analysed = cfg.get("analysis", {}).get("report_datasets") or []
+    if unknown := sorted(set(analysed) - set(cfg["datasets"])):
+        raise ConfigError(f"analysis.report_datasets: {unknown} not in the config's datasets {cfg['datasets']}")
     ckpt = run.get("checkpoint_interval")
     if ckpt is not None and ckpt % run["log_interval"]:
         raise ConfigError(f"run.checkpoint_interval={ckpt} must be a multiple of run.log_interval={run['log_interval']}")
@@ -360,9 +363,13 @@ VALUE_METHODS = ("gcivl", "gciql", "qrl", "hiql", "cgcivl")
 
 def report_cells(cfg: dict) -> list[Cell]:
     """Table 1's cells whose Section 3 value analysis rule section3_report gathers: the runs of the seeds
-    analysis.report_seeds of every method with a value."""
-    seeds = set(cfg.get("analysis", {}).get("report_seeds") or [])
-    return [cell for cell in cells(cfg) if cell.seed in seeds and cell.method in VALUE_METHODS]
+    analysis.report_seeds of every method with a value, on the datasets analysis.report_datasets (all
+    where that is empty)."""
+    analysis = cfg.get("analysis", {})
+    seeds = set(analysis.get("report_seeds") or [])
+    datasets = set(analysis.get("report_datasets") or cfg["datasets"])
+    return [cell for cell in cells(cfg)
+            if cell.seed in seeds and cell.dataset in datasets and cell.method in VALUE_METHODS]
 
 
 def job_seeds(cfg: dict) -> list[int]:

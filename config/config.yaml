@@ -48,6 +48,9 @@ figures:                  # the paper's figures at this scale
                     pointmaze-giant-stitch-v0]}
   curves: {datasets: [pointmaze-medium-navigate-v0, pointmaze-large-navigate-v0, pointmaze-giant-navigate-v0,
                       pointmaze-medium-stitch-v0, pointmaze-large-stitch-v0, pointmaze-giant-stitch-v0]}
+analysis:                 # Section 3's value analysis (section3.md), as the paper's: large-stitch, seed 0
+  report_seeds: [0]
+  report_datasets: [pointmaze-large-stitch-v0]
 report:                   # rule reproduction sets the first default run's Table 1 beside this one
   previous: {table1: paper_figs/default/before-fix/table1.csv,
              label: "the first default run (50k steps, before issues 18 and 19)"}

@@ -169,6 +169,12 @@ def test_report_cells_skip_methods_without_a_value():
     cfg["analysis"] = {"report_seeds": [1]}
     picked = C.report_cells(cfg)
     assert picked and {c.seed for c in picked} == {1} and not {"gcbc", "crl"} & {c.method for c in picked}
+    assert {c.dataset for c in picked} == set(cfg["datasets"])  # no report_datasets: every dataset
+    cfg["analysis"]["report_datasets"] = [cfg["datasets"][1]]
+    assert C.report_cells(cfg) == [c for c in picked if c.dataset == cfg["datasets"][1]]
+    cfg["analysis"]["report_datasets"] = ["pointmaze-medium-stich-v0"]
+    with pytest.raises(C.ConfigError, match=r"analysis.report_datasets: \['pointmaze-medium-stich-v0'\] not in"):
+        C.check_semantics(cfg)
 
 
 @pytest.mark.parametrize("variant, said", [

@@ -324,6 +324,13 @@ properties:
         uniqueItems: true
         items: {type: integer, minimum: 0}
         default: []
+      report_datasets:
+        description: >
+          the datasets of those runs (Section 3 analyses large-stitch); empty: every dataset of the config
+        type: array
+        uniqueItems: true
+        items: {type: string, minLength: 1}
+        default: []
   selection:
     description: >
       the criterion of rule selection (cgcivl.analysis.selection): candidates pass when at most
