@@ -330,9 +330,14 @@ def sweep_variant(prefix: str, value: float) -> str:
 
 
 def figure_spec(cfg: dict, fig: str) -> dict:
+    """A figure's config, its `datasets` cut to those `restrict.datasets` keeps (a restricted render draws
+    the panels it has runs for)."""
     spec = cfg.get("figures", {}).get(fig)
     if spec is None:
         raise ConfigError(f"figures.{fig}: not configured in {cfg['name']!r}; add it to the config to render {fig}")
+    kept = restriction(cfg).get("datasets")
+    if kept is not None and "datasets" in spec:
+        spec = {**spec, "datasets": [d for d in spec["datasets"] if d in kept]}
     return spec
 
 

@@ -147,6 +147,20 @@ def test_restrict_seeds_per_method_keeps_each_methods_own_seeds():
             C.check_semantics(cfg)
 
 
+def test_restrict_datasets_cuts_each_figures_panels_to_the_kept_datasets():
+    """A render restricted to the datasets that have finished draws those panels of each figure (the
+    curves of every Table 1 row, the sweeps' kept rows) and trains nothing of the others."""
+    cfg = C.load("config/config.yaml")
+    cfg["restrict"] = {"datasets": ["pointmaze-medium-navigate-v0", "pointmaze-large-stitch-v0"]}
+    assert C.figure_spec(cfg, "curves")["datasets"] == ["pointmaze-medium-navigate-v0", "pointmaze-large-stitch-v0"]
+    assert C.figure_spec(cfg, "fig4")["datasets"] == ["pointmaze-large-stitch-v0"]
+    assert {c.dataset for c in C.figure_cells(cfg, "fig4")} == {"pointmaze-large-stitch-v0"}
+    assert C.figure_spec(cfg, "fig4")["alphas"] == cfg["figures"]["fig4"]["alphas"]  # the rest as configured
+    assert len(cfg["figures"]["fig4"]["datasets"]) == 2  # the config itself is not changed
+    del cfg["restrict"]
+    assert C.figure_spec(cfg, "curves")["datasets"] == cfg["figures"]["curves"]["datasets"]
+
+
 def test_long_scale_is_the_papers_steps_on_the_large_stitch_row():
     cfg = C.load("config/long.yaml")
     cells = C.cells(cfg)

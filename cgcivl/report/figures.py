@@ -71,6 +71,8 @@ def _spread(seeds_per_point: pd.Series, band: str = "95% CI over seeds", per: st
 
 
 def _check_runs(frame: pd.DataFrame, datasets, what: str) -> None:
+    if not datasets:
+        raise ValueError(f"{what}: no datasets to draw (restrict.datasets keeps none of the figure's)")
     missing = [d for d in datasets if d not in set(frame["dataset"])]
     if missing:
         raise ValueError(f"{what}: no runs for {missing}")
