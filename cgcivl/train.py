@@ -164,6 +164,7 @@ def train_cells(cells: list[Cell], hp: dict, dataset_path, out_dirs, config_hash
     if len({(c.method, c.dataset, c.variant) for c in cells}) != 1:
         raise ValueError(f"train_cells: cells must differ only in seed, got {cells}")
     announce_platform()
+    made_by = io.provenance()  # the commit of the code imported now, whatever the checkout holds at the end
     vmapped = len(cells) > 1
     seeds = range(len(cells)) if vmapped else [None]
     out_dirs = [Path(d) for d in out_dirs]
@@ -231,7 +232,7 @@ def train_cells(cells: list[Cell], hp: dict, dataset_path, out_dirs, config_hash
     for i, cell, out_dir, prog in zip(seeds, cells, out_dirs, progress):
         ids = {"method": cell.method, "dataset": cell.dataset, "variant": cell.variant, "seed": cell.seed}
         eval_frame = pd.DataFrame([{**ids, **r} for r in prog["eval_rows"]], columns=EVAL_COLUMNS)
-        meta = {"cell": ids, "hyperparameters": hp, "config_hash": config_hash, **io.provenance()}
+        meta = {"cell": ids, "hyperparameters": hp, "config_hash": config_hash, **made_by}
         params = jax.device_get(_seed_slice(state.params, i))
         io.save_bytes(out_dir / "params.msgpack", flax.serialization.to_bytes(params))
         io.save_parquet(out_dir / "train.parquet", pd.DataFrame(prog["train_rows"]), meta)

@@ -32,6 +32,22 @@ def test_finished_run_leaves_no_checkpoint(uninterrupted):
     assert json.loads((uninterrupted / "run.json").read_text())["resumed_from_step"] is None
 
 
+def test_a_run_records_the_commit_it_started_from(tiny_pointmaze, tmp_path, monkeypatch):
+    """A long run can outlast a commit to its checkout: its records name the code it imported, at its start."""
+    from cgcivl import io
+    moved, make_agent = [], T.make_agent
+
+    def commit_lands_as_training_starts(*args):
+        moved.append(True)
+        return make_agent(*args)
+    monkeypatch.setattr(T, "make_agent", commit_lands_as_training_starts)
+    monkeypatch.setattr(io, "git_commit", lambda: "commit-at-end" if moved else "commit-at-start")
+    T.train_cell(CELL, tiny_hp(), tiny_pointmaze[0], tmp_path, show_progress=False)
+    assert json.loads((tmp_path / "run.json").read_text())["git_commit"] == "commit-at-start"
+    assert io.parquet_metadata(tmp_path / "eval.parquet")["git_commit"] == "commit-at-start"
+    assert io.git_commit() == "commit-at-end"  # the checkout had moved on
+
+
 def _interrupt_after_checkpoints(monkeypatch, n):
     saved = []
     real = T.save_checkpoint
