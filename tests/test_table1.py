@@ -190,7 +190,7 @@ def test_committed_rows_stand_for_their_run_only_while_it_is_absent_and_its_conf
     before = rows.read_bytes()
     assert record(["keep-rows", str(rows), "--final-evals", "1", "--eval="]) == 0
     assert rows.read_bytes() == before
-    assert record(["keep-copy", str(tmp_path / "copy.csv"), f"--source={rows}"]) == 0
+    assert record(["keep-copy", str(tmp_path / "copy.csv"), f"--source={rows}", "--run-record-of="]) == 0
     assert (tmp_path / "copy.csv").read_bytes() == before
     with pytest.raises(FileNotFoundError, match="no committed copy"):
         record(["keep-copy", str(tmp_path / "absent.json"), "--source="])

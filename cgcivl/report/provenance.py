@@ -161,7 +161,7 @@ def main(argv=None) -> int:
     if args.command == "keep-rows":  # an empty value (a rule without input) is an absent one
         keep_or_write_run_rows(args.eval or None, args.final_evals, args.out)
     else:
-        keep_or_copy_record(args.source or None, args.out, args.run_record_of)
+        keep_or_copy_record(args.source or None, args.out, args.run_record_of or None)
     return 0
 
 

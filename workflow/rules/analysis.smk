@@ -78,6 +78,7 @@ rule analysis_rows:
         gpu=0,
     params:
         source=copy_source,
+        record_of="",  # a CSV, copied as it is
         python=sys.executable,
     shell:
         KEEP_COPY

@@ -104,8 +104,10 @@ def analysis_rows_input(w):
 RECORD_PRIORITY = 10
 
 # Rules run_json and analysis_rows: a run's file copied beside its rows, or the committed copy kept where it
-# stands (no input: an empty --source).
-KEEP_COPY = "{params.python:q} -m cgcivl.report.provenance keep-copy {output:q} --source={params.source:q}"
+# stands (no input: an empty --source); a run.json's copy names its dataset within the checkout
+# (--run-record-of, the working directory; empty for other files).
+KEEP_COPY = ("{params.python:q} -m cgcivl.report.provenance keep-copy {output:q} --source={params.source:q}"
+             " --run-record-of={params.record_of:q}")
 
 
 def copy_source(w, input):

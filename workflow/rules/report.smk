@@ -94,9 +94,10 @@ rule run_json:
         gpu=0,
     params:
         source=copy_source,
+        record_of=".",  # a run.json: its dataset named within the checkout
         python=sys.executable,
     shell:
-        KEEP_COPY + " --run-record-of=."  # its dataset named within the checkout, the working directory
+        KEEP_COPY
 
 
 SWEEP_EVALS = {fig: [run_record(cell) for cell in C.figure_cells(config, fig)]
