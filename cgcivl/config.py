@@ -361,6 +361,22 @@ def figure_cells(cfg: dict, fig: str) -> list[Cell]:
     return _restrict(cfg, [Cell(method, d, v, s) for d in spec["datasets"] for v in variants for s in seeds])
 
 
+def run_of(cfg: dict, cell: Cell) -> Cell:
+    """The run that gives `cell` its numbers: Table 1's run of the same method, dataset and seed where the
+    cell's hyperparameters are its default's (a sweep point at the configured value, e.g. Fig. 4's alpha 0.9
+    on a navigate dataset: the same training, so it is not run twice under two names); else the cell."""
+    if cell.variant != "default":
+        default = Cell(cell.method, cell.dataset, "default", cell.seed)
+        if resolve(cfg, cell) == resolve(cfg, default):
+            return default
+    return cell
+
+
+def figure_runs(cfg: dict, fig: str) -> list[Cell]:
+    """The runs a figure reads, one per cell of `figure_cells` and in its order (`run_of` each)."""
+    return [run_of(cfg, cell) for cell in figure_cells(cfg, fig)]
+
+
 # The methods with a goal-conditioned value for Section 3's analysis (their agents' `goal_values`; GCBC has
 # no value and CRL's contrastive critic is not one; tests/test_analysis.py checks this against the agents).
 VALUE_METHODS = ("gcivl", "gciql", "qrl", "hiql", "cgcivl")
@@ -383,11 +399,11 @@ def job_seeds(cfg: dict) -> list[int]:
 
 
 def all_cells(cfg: dict) -> list[Cell]:
-    """Table 1's cells and every configured figure's, each once, in a stable order."""
+    """Table 1's runs and every configured figure's, each once, in a stable order."""
     out = dict.fromkeys(cells(cfg))
     for fig in FIGURES:
         if fig in cfg.get("figures", {}):
-            out.update(dict.fromkeys(figure_cells(cfg, fig)))
+            out.update(dict.fromkeys(figure_runs(cfg, fig)))
     return list(out)
 
 

@@ -84,10 +84,23 @@ def read_run_rows(path) -> pd.DataFrame:
     return rows.sort_values("step", ignore_index=True)
 
 
-def load_curves(paths) -> pd.DataFrame:
-    """`run_curves` of every run in `paths` (eval.parquet files or committed run rows)."""
-    frames = [read_run_rows(p)[ROW_COLUMNS[:-1]].rename(columns={"success_at_step": "success"})
-              if is_run_rows(p) else run_curves(pd.read_parquet(p)) for p in paths]
+def as_points(frames: list[pd.DataFrame], points) -> list[pd.DataFrame]:
+    """Each run's frame under the sweep point it stands for (`points`: one variant per run, in order; None
+    keeps each run's own), the variant it was trained as in `run_variant`: a figure's point whose
+    hyperparameters are Table 1's reads Table 1's run (`config.run_of`)."""
+    if points is None:
+        return frames
+    points = list(points)
+    if len(points) != len(frames):
+        raise ValueError(f"{len(points)} sweep points for {len(frames)} runs: one point per run")
+    return [frame.assign(run_variant=frame["variant"], variant=point) for frame, point in zip(frames, points)]
+
+
+def load_curves(paths, points=None) -> pd.DataFrame:
+    """`run_curves` of every run in `paths` (eval.parquet files or committed run rows), each under its sweep
+    point where `points` are given (`as_points`)."""
+    frames = as_points([read_run_rows(p)[ROW_COLUMNS[:-1]].rename(columns={"success_at_step": "success"})
+                        if is_run_rows(p) else run_curves(pd.read_parquet(p)) for p in paths], points)
     if not frames:
         return pd.DataFrame(columns=[*RUN_KEYS, "step", "success"])
     return pd.concat(frames, ignore_index=True).sort_values([*RUN_KEYS, "step"], ignore_index=True)
@@ -106,10 +119,11 @@ def _rows_final(path, final_evals: int) -> pd.DataFrame:
     return pd.DataFrame([{**rows.iloc[0][RUN_KEYS].to_dict(), "success": float(final)}])
 
 
-def load_finals(paths, final_evals: int) -> pd.DataFrame:
-    """`final_successes` of every run in `paths` (eval.parquet files or committed run rows)."""
-    frames = [_rows_final(p, final_evals) if is_run_rows(p) else final_successes(pd.read_parquet(p), final_evals)
-              for p in paths]
+def load_finals(paths, final_evals: int, points=None) -> pd.DataFrame:
+    """`final_successes` of every run in `paths` (eval.parquet files or committed run rows), each under its
+    sweep point where `points` are given (`as_points`)."""
+    frames = as_points([_rows_final(p, final_evals) if is_run_rows(p)
+                        else final_successes(pd.read_parquet(p), final_evals) for p in paths], points)
     if not frames:
         return pd.DataFrame(columns=[*RUN_KEYS, "success"])
     frame = pd.concat(frames, ignore_index=True).astype({"seed": int})

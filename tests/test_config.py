@@ -161,6 +161,26 @@ def test_restrict_datasets_cuts_each_figures_panels_to_the_kept_datasets():
     assert C.figure_spec(cfg, "curves")["datasets"] == cfg["figures"]["curves"]["datasets"]
 
 
+def test_a_sweep_point_with_table1s_hyperparameters_reads_table1s_run():
+    """Fig. 4's alpha 0.9 on a navigate dataset and 0.5 on a stitch one, and Fig. 5's eta 0.01, are CGCIVL's
+    configured values there: those points read Table 1's runs and are not trained a second time."""
+    cfg = C.load("config/config.yaml")
+    ln, ls = "pointmaze-large-navigate-v0", "pointmaze-large-stitch-v0"
+    same = {("fig4", ln, "alpha0.9"), ("fig4", ls, "alpha0.5"), ("fig5", ln, "eta0.01"), ("fig5", ls, "eta0.01")}
+    for fig in ("fig1", "fig3", "fig4", "fig5", "fig6"):
+        for cell, run in zip(C.figure_cells(cfg, fig), C.figure_runs(cfg, fig), strict=True):
+            if (fig, cell.dataset, cell.variant) in same:
+                assert run == C.Cell(cell.method, cell.dataset, "default", cell.seed), cell
+                assert C.resolve(cfg, cell) == C.resolve(cfg, run)
+            else:
+                assert run == cell, cell
+    runs = C.all_cells(cfg)
+    assert len(runs) == len(set(runs)) == 126 + 24 + 2 + (24 - 6) + (18 - 6) + 24  # fig1, 3, 4, 5, 6's own
+    assert not {(c.method, c.dataset, c.variant) for c in runs} & {("cgcivl", d, v) for _, d, v in same}
+    cfg["overrides"]["cgcivl"] = {"goal_alpha": 0.3}  # no longer the sweep's value: the point trains
+    assert C.Cell("cgcivl", ln, "alpha0.9", 0) in C.figure_runs(cfg, "fig4")
+
+
 def test_long_scale_is_the_papers_steps_on_the_large_stitch_row():
     cfg = C.load("config/long.yaml")
     cells = C.cells(cfg)

@@ -5,7 +5,7 @@ import pytest
 
 from cgcivl import io
 from cgcivl.report import figures
-from cgcivl.results import run_curves
+from cgcivl.results import load_curves, load_finals, run_curves
 from test_table1 import synthetic_run
 
 
@@ -51,6 +51,21 @@ def test_curve_figures_render(tmp_path, fig, method, variants, spec):
     out = getattr(figures, fig)(*args, out_prefix=tmp_path / fig, scale="test")
     assert [p.suffix for p in out] == [".png", ".pdf"]
     assert all(p.stat().st_size > 5000 for p in out)
+
+
+def test_a_run_stands_for_the_sweep_point_it_is_given(tmp_path):
+    """A sweep point equal to Table 1's cell reads Table 1's (default) run: under the point's variant, the
+    variant it was trained as kept beside; one point per run, or a clear error."""
+    paths = _sweep(tmp_path / "runs", "cgcivl", ["alpha0.5", "default"], DATASETS[:1], seeds=(0,))
+    finals = load_finals(paths, 1, points=["alpha0.5", "alpha0.9"])
+    assert finals[["variant", "run_variant"]].values.tolist() == [["alpha0.5", "alpha0.5"], ["alpha0.9", "default"]]
+    assert finals.success.tolist() == pytest.approx([0.0, 20.0])  # each run's own numbers
+    assert set(load_curves(paths, ["alpha0.5", "alpha0.9"]).variant) == {"alpha0.5", "alpha0.9"}
+    assert set(load_finals(paths, 1).variant) == {"alpha0.5", "default"}  # no points: as trained
+    out = figures.fig4(paths, {"datasets": DATASETS[:1]}, tmp_path / "fig4", "test", ["alpha0.5", "alpha0.9"])
+    assert all(p.stat().st_size > 5000 for p in out)
+    with pytest.raises(ValueError, match="1 sweep points for 2 runs"):
+        load_finals(paths, 1, points=["alpha0.5"])
 
 
 def test_curves_plot_every_method_and_write_what_they_plot(tmp_path):

@@ -42,10 +42,13 @@ def test_tables_render_the_numbers_of_their_inputs(tmp_path):
     summary.to_csv(tmp_path / "one.csv", index=False)
     write_section3_report([tmp_path / "one.csv"], tmp_path / "section3", "s3")
 
+    # and a point equal to Table 1's cell, read from Table 1's (default) run at 60%
+    table_run = synthetic_run(tmp_path / "t", "cgcivl", LS, 0, {10: [0.6] * 5})
     out = write_reproduction_tables(
         tmp_path / "out" / "reproduction_tables.md", title="R", about="long scale: 4 methods", table1_csv=table1_csv,
         iqm_csv=iqm_csv, curves_csv=curves_csv, section3_csv=tmp_path / "section3.csv",
-        sweeps={"fig4": sweep}, final_evals=1, previous={"table1": str(before_csv), "label": "50k steps"})
+        sweeps={"fig4": [*sweep, table_run]}, sweep_points={"fig4": ["alpha0.5", "alpha0.5", "alpha0.9"]},
+        final_evals=1, previous={"table1": str(before_csv), "label": "50k steps"})
     md = out.read_text()
     for section in ("## Table 1, the paper beside", "## Orderings per row", "## Before and after",
                     "## Learning curves", "## Fig. 4: CGCIVL under varying alpha", "## Section 3 value analysis"):
@@ -56,6 +59,7 @@ def test_tables_render_the_numbers_of_their_inputs(tmp_path):
     assert "not run → 10.0 (13)" in md  # HIQL had no run before
     assert "| CGCIVL | 2 | 75.0 ± 25.0 | 100.0 ± 0.0 |" in md  # curve points over seeds
     assert f"| {LS} | CGCIVL | alpha0.5 | 2 | 65.0 ± 25.0 | 40.0-90.0 | 70.0 ± 10.0 |" in md
+    assert f"| {LS} | CGCIVL | alpha0.9 (Table 1's runs) | 1 | 60.0 |" in md
     assert "| cgcivl/ls/default/0 | V | connected | 1 | -7 | -5 | -2 | 2 | 0 |" in md  # Section 3, V = V* - 2
     rows = [line for line in md.splitlines() if line.startswith("| pointmaze") and "→" in line]
     assert len(rows) == 1 and "not run → not run (7)" in rows[0]  # only the row either table ran

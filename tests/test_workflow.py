@@ -78,9 +78,9 @@ def test_run_records_overlay_makes_the_default_run_commit_its_records_and_keeps_
     one_seed = ["-n", "--cores", "2", "--config", "restrict={seeds: [0]}", "--configfile", "config/config.yaml"]
     plain = snakemake(workdir, *one_seed, "--", "reproduction").stdout
     overlaid = snakemake(workdir, *one_seed, "config/run-records.yaml", "--", "reproduction").stdout
-    assert re.search(r"^train\s+74$", plain, re.M) and not re.search(r"^run_(rows|json)\s", plain, re.M)
-    for job in ("train", "run_rows", "run_json"):  # 42 Table 1 runs and 32 sweep points, 1 seed each
-        assert re.search(rf"^{job}\s+74$", overlaid, re.M), job
+    assert re.search(r"^train\s+70$", plain, re.M) and not re.search(r"^run_(rows|json)\s", plain, re.M)
+    for job in ("train", "run_rows", "run_json"):  # 42 Table 1 runs and 32 sweep points (4 are Table 1's), 1 seed
+        assert re.search(rf"^{job}\s+70$", overlaid, re.M), job
     for out in (plain, overlaid):  # the default's report.previous survives the overlay's report key
         assert "paper_figs/default/before-fix/table1.csv" in out
 
@@ -157,7 +157,7 @@ def test_smoke_workflow_end_to_end(workdir):
     for section in ("Table 1, the paper beside", "Orderings per row", "Learning curves", "Fig. 1", "Fig. 4",
                     "Fig. 5", "Fig. 6", "Wall time per phase"):
         assert f"## {section}" in cited, section
-    assert "| dataset collection | 2 |" in cited and "| training | 42 |" in cited  # every job's own timing
+    assert "| dataset collection | 2 |" in cited and "| training | 41 |" in cited  # every job's own timing
     table1_rows = [line for line in (figs / "table1.md").read_text().splitlines() if "medium-stitch" in line]
     assert table1_rows and all(line in cited for line in table1_rows)  # the same cells as table1.md
 

@@ -78,9 +78,10 @@ def _check_runs(frame: pd.DataFrame, datasets, what: str) -> None:
         raise ValueError(f"{what}: no runs for {missing}")
 
 
-def fig1(eval_paths, spec: dict, final_evals: int, out_prefix, scale: str) -> list[Path]:
-    """Success vs alpha of one method (GCIVL in the paper), a panel per dataset."""
-    runs = load_finals(eval_paths, final_evals)
+def fig1(eval_paths, spec: dict, final_evals: int, out_prefix, scale: str, points=None) -> list[Path]:
+    """Success vs alpha of one method (GCIVL in the paper), a panel per dataset; `points`: the sweep
+    variant each run stands for (`results.as_points`)."""
+    runs = load_finals(eval_paths, final_evals, points)
     _check_runs(runs, spec["datasets"], "fig1")
     runs["alpha"] = [variant_value(v, "alpha") for v in runs["variant"]]
     sns.set_theme(style="whitegrid")
@@ -94,9 +95,11 @@ def fig1(eval_paths, spec: dict, final_evals: int, out_prefix, scale: str) -> li
     return save_figure(fig, out_prefix)
 
 
-def curves_figure(eval_paths, datasets, hue_of, title: str, out_prefix, palette=None, labels=None) -> list[Path]:
-    """Learning curves, a panel per dataset; `hue_of(variant)` names each run's curve."""
-    curves = load_curves(eval_paths)
+def curves_figure(eval_paths, datasets, hue_of, title: str, out_prefix, palette=None, labels=None,
+                  points=None) -> list[Path]:
+    """Learning curves, a panel per dataset; `hue_of(variant)` names each run's curve, the variant of the
+    sweep point it stands for where `points` are given (`results.as_points`)."""
+    curves = load_curves(eval_paths, points)
     _check_runs(curves, datasets, title)
     curves["curve"] = [hue_of(v) for v in curves["variant"]]
     order = list(dict.fromkeys(labels or sorted(curves["curve"].unique(), key=_natural)))
@@ -118,21 +121,21 @@ def _natural(label: str):
         return float("inf")
 
 
-def fig4(eval_paths, spec, out_prefix, scale: str) -> list[Path]:
+def fig4(eval_paths, spec, out_prefix, scale: str, points=None) -> list[Path]:
     return curves_figure(eval_paths, spec["datasets"], lambda v: f"α={variant_value(v, 'alpha'):g}",
-                         f"Fig. 4: CGCIVL under varying α ({scale} scale)", out_prefix)
+                         f"Fig. 4: CGCIVL under varying α ({scale} scale)", out_prefix, points=points)
 
 
-def fig5(eval_paths, spec, out_prefix, scale: str) -> list[Path]:
+def fig5(eval_paths, spec, out_prefix, scale: str, points=None) -> list[Path]:
     return curves_figure(eval_paths, spec["datasets"], lambda v: f"η={variant_value(v, 'eta'):g}",
-                         f"Fig. 5: CGCIVL under varying η ({scale} scale)", out_prefix)
+                         f"Fig. 5: CGCIVL under varying η ({scale} scale)", out_prefix, points=points)
 
 
-def fig6(eval_paths, spec, out_prefix, scale: str) -> list[Path]:
+def fig6(eval_paths, spec, out_prefix, scale: str, points=None) -> list[Path]:
     labels = [label for label, _ in ABLATION_STYLE.values()]
     palette = {label: colour for label, colour in ABLATION_STYLE.values()}
     return curves_figure(eval_paths, spec["datasets"], lambda v: ABLATION_STYLE[v][0],
-                         f"Fig. 6: ablations of CGCIVL ({scale} scale)", out_prefix, palette, labels)
+                         f"Fig. 6: ablations of CGCIVL ({scale} scale)", out_prefix, palette, labels, points)
 
 
 def curves(eval_paths, spec, out_prefix, scale: str) -> list[Path]:

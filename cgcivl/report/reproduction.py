@@ -68,7 +68,8 @@ def curve_lines(curves: pd.DataFrame) -> list[str]:
 def sweep_lines(runs: pd.DataFrame, table: pd.DataFrame) -> list[str]:
     """One figure sweep's points: final success per (dataset, variant) over seeds (mean ± std and range),
     beside Table 1's cell of the same method and dataset (its seeds' mean ± std and range), so a gap
-    between points can be read against one cell's seed spread."""
+    between points can be read against one cell's seed spread. A point read from Table 1's runs (its
+    hyperparameters are the default's: `run_variant` names what its runs were trained as) says so."""
     cell_runs = table[table.row == "dataset"].set_index(["dataset", "method"])
     body = []
     for (dataset, method, variant), points in runs.groupby(["dataset", "method", "variant"], sort=True):
@@ -77,6 +78,8 @@ def sweep_lines(runs: pd.DataFrame, table: pd.DataFrame) -> list[str]:
         if (dataset, method) in cell_runs.index:
             ref = cell_runs.loc[(dataset, method)]
             reference = _mean_std(ref.success_mean, ref.success_std, int(ref.n_seeds))
+        if "run_variant" in points and (points.run_variant != variant).any():
+            variant = f"{variant} (Table 1's runs)"
         body.append([dataset, METHOD_LABELS[method], variant, len(s), _mean_std(s.mean(), np.std(s), len(s)),
                      f"{s.min():.1f}-{s.max():.1f}" if len(s) > 1 else "", reference])
     return io.markdown_table(["Dataset", "Method", "Variant", "Seeds", "Final success", "Range over seeds",
@@ -132,8 +135,9 @@ TIMING_NOTE = ("Seconds each job recorded of itself, summed over jobs: the elaps
 
 def reproduction_markdown(title: str, about: str, table1_csv, iqm_csv, curves_csv=None, section3_csv=None,
                           sweeps: dict | None = None, final_evals: int = 1, previous: dict | None = None,
-                          runs_csv=None, sidecars=(), experts=()) -> str:
-    """The whole file. `sweeps`: figure name -> the eval Parquet of its cells; `previous`: {'table1': a
+                          runs_csv=None, sidecars=(), experts=(), sweep_points: dict | None = None) -> str:
+    """The whole file. `sweeps`: figure name -> the eval Parquet of its cells, `sweep_points` (optional)
+    figure name -> the sweep variant each stands for (`results.as_points`); `previous`: {'table1': a
     committed table1.csv, 'label': what it was}; `runs_csv`: rule provenance's runs.csv, with `sidecars`
     and `experts` the paths of the datasets' sidecars and the experts' records (the wall time section)."""
     frame, iqm_table = pd.read_csv(table1_csv), pd.read_csv(iqm_csv)
@@ -156,10 +160,11 @@ def reproduction_markdown(title: str, about: str, table1_csv, iqm_csv, curves_cs
                   "Success (%) at every evaluation, mean ± std over seeds (ddof 0), per dataset and method.", "",
                   *curve_lines(pd.read_csv(curves_csv))]
     for fig, paths in (sweeps or {}).items():
-        runs = load_finals(paths, final_evals)
+        runs = load_finals(paths, final_evals, (sweep_points or {}).get(fig))
         lines += [f"## {SWEEP_TITLES[fig]}", "",
                   f"Each point's final success (%, mean of the last {final_evals} evaluations) over its seeds, "
-                  f"and Table 1's cell of the same method and dataset.", "", *sweep_lines(runs, frame), ""]
+                  f"and Table 1's cell of the same method and dataset. A point whose hyperparameters are "
+                  f"Table 1's is Table 1's runs, trained once.", "", *sweep_lines(runs, frame), ""]
     if section3_csv is not None:
         lines += ["## Section 3 value analysis", "", section3.tables_md(pd.read_csv(section3_csv)), ""]
     if runs_csv is not None:

@@ -138,8 +138,18 @@ def analysis_record(cell):
 
 
 # used by figures.smk
+def figure_records(fig):
+    """A figure's runs' records, one per cell of its sweep (a point equal to Table 1's cell reads that run)."""
+    return [run_record(run) for run in C.figure_runs(config, fig)]
+
+
+def figure_points(fig):
+    """The sweep variant each of `figure_records(fig)` stands for, in the same order."""
+    return [cell.variant for cell in C.figure_cells(config, fig)]
+
+
 def figure_evals(fig):
-    return lambda w: [run_record(cell) for cell in C.figure_cells(config, fig)]
+    return lambda w: figure_records(fig)
 
 
 FIGURE_LABELS = {"fig1": "Fig. 1", "fig3": "Fig. 3", "fig4": "Fig. 4", "fig5": "Fig. 5", "fig6": "Fig. 6"}

@@ -13,6 +13,7 @@ for _fig in ("fig1", "fig4", "fig5", "fig6"):
             **figure_outputs(_fig),
         params:
             fig=_fig,
+            points=lambda w, fig=_fig: figure_points(fig),
             spec=lambda w, fig=_fig: C.figure_spec(config, fig),
             about=lambda w, fig=_fig: C.describe(config, C.figure_cells(config, fig)),
             final_evals=config["eval"]["final_evals"],
@@ -91,7 +92,7 @@ rule value_map:
 rule fig3:
     input:
         maps=lambda w: [f"{RESULTS}/value_maps/{c.method}/{c.dataset}/{c.variant}/seed{c.seed}/"
-                        f"task{C.figure_spec(config, 'fig3')['task']}.parquet" for c in C.figure_cells(config, "fig3")],
+                        f"task{C.figure_spec(config, 'fig3')['task']}.parquet" for c in C.figure_runs(config, "fig3")],
     output:
         **figure_outputs("fig3"),
     params:

@@ -100,8 +100,9 @@ rule run_json:
         KEEP_COPY
 
 
-SWEEP_EVALS = {fig: [run_record(cell) for cell in C.figure_cells(config, fig)]
-               for fig in ("fig1", "fig4", "fig5", "fig6") if fig in FIGURE_RULES}  # each sweep's runs
+SWEEP_FIGURES = [fig for fig in ("fig1", "fig4", "fig5", "fig6") if fig in FIGURE_RULES]
+SWEEP_EVALS = {fig: figure_records(fig) for fig in SWEEP_FIGURES}  # each sweep's runs
+SWEEP_POINTS = {fig: figure_points(fig) for fig in SWEEP_FIGURES}  # the variant each run stands for
 PREVIOUS = config["report"].get("previous")  # an earlier Table 1 to set beside this one (before/after)
 REPORTED_DATASETS = sorted({cell.dataset for cell in REPORTED_CELLS})
 REPORTED_EXPERTS = sorted({C.expert_kind(d) for d in REPORTED_DATASETS} - {None})
@@ -127,6 +128,7 @@ rule reproduction:
         title=f"Reproduction tables ({NAME} scale)",
         about=C.describe(config, REPORTED_CELLS),
         sweeps=SWEEP_EVALS,
+        sweep_points=SWEEP_POINTS,
         final_evals=config["eval"]["final_evals"],
         previous=PREVIOUS,
     threads: 1
