@@ -149,6 +149,8 @@ def figure_points(fig):
 
 
 def figure_evals(fig):
+    """`figure_records(fig)` as an input function, so a figure's cells are resolved only when the figure is
+    in the DAG (a `table1` run does not resolve every sweep point at parse time)."""
     return lambda w: figure_records(fig)
 
 
