@@ -102,10 +102,48 @@ def test_committed_run_rows_stand_for_runs_no_longer_here(tmp_path):
         path.parent.mkdir(parents=True, exist_ok=True)
         rows.to_csv(path, index=False)
         os.utime(path, (0, 0))  # older than the workflow's files, as a checkout may leave them
+    # Stale rows stop the workflow, named: Snakemake would keep a file that exists and report its numbers.
+    stale = snakemake(root, "-n", "--cores", "2", "table1", "--configfile", "config/long.yaml", check=False)
+    assert stale.returncode != 0
+    assert "committed run records do not stand" in stale.stderr
+    assert "paper_figs/long/runs/qrl/pointmaze-large-stitch-v0/default/seed0.csv" in stale.stderr
+    (root / "paper_figs" / "long" / "runs" / "qrl" / dataset / "default" / "seed0.csv").unlink()  # as told
     out = snakemake(root, "-n", "--cores", "2", "table1", "curves", "--configfile", "config/long.yaml").stdout
     assert re.search(r"^train\s+10$", out, re.M) and re.search(r"^run_rows\s+10$", out, re.M)
     assert "runs/gcivl/pointmaze-large-stitch-v0/default/seed0/" not in out
-    assert "runs/qrl/pointmaze-large-stitch-v0/default/seed0/eval.parquet" in out  # stale rows: trained again
+    assert "runs/qrl/pointmaze-large-stitch-v0/default/seed0/eval.parquet" in out  # its rows deleted: trained
+
+
+def test_committed_value_maps_stand_for_fig3s_runs_no_longer_here(tmp_path):
+    # Fig. 3's value maps need the runs' parameters, which do not outlive the machine: with the records
+    # overlay each map is committed (rule value_map_rows), and while its run's rows stand fig3 reads the map.
+    from cgcivl import config as C
+
+    root = copy_tracked(tmp_path / "clone")
+    cfg = C.load(REPO / "config" / "config.yaml")
+    task = C.figure_spec(cfg, "fig3")["task"]
+    standing, unmapped = C.figure_runs(cfg, "fig3")
+    figs = root / "paper_figs" / "default"
+    for cell in (standing, unmapped):
+        rows = figs / f"{cell.run_dir}.csv"
+        rows.parent.mkdir(parents=True, exist_ok=True)
+        rows.write_text(pd.DataFrame({"config_hash": [C.digest(C.resolve(cfg, cell))]}).to_csv(index=False))
+    value_map = figs / "value_maps" / standing.method / standing.dataset / standing.variant / f"seed{standing.seed}"
+    value_map.mkdir(parents=True)
+    (value_map / f"task{task}.parquet").write_text("a committed map")
+    for path in figs.rglob("*.*"):
+        os.utime(path, (0, 0))  # older than the workflow's files, as a checkout may leave them
+    overlay = ["--configfile", "config/config.yaml", "config/run-records.yaml"]
+    out = snakemake(root, "-n", "--cores", "2", "fig3", *overlay).stdout
+    assert re.search(r"^train\s+1$", out, re.M) and re.search(r"^value_map_rows\s+1$", out, re.M)
+    assert f"{standing.run_dir}/params.msgpack" not in out  # its committed map stands: not trained again
+    assert f"{unmapped.run_dir}/params.msgpack" in out
+    plain = snakemake(root, "-n", "--cores", "2", "fig3", "--configfile", "config/config.yaml").stdout
+    assert re.search(r"^train\s+2$", plain, re.M) and not re.search(r"^value_map_rows\s", plain, re.M)
+    # A copy without its rows no longer stands for anything: the workflow stops and names it.
+    (figs / f"{standing.run_dir}.csv").unlink()
+    orphan = snakemake(root, "-n", "--cores", "2", "fig3", *overlay, check=False)
+    assert orphan.returncode != 0 and f"{standing.method}/{standing.dataset}/{standing.variant}" in orphan.stderr
 
 
 def test_bad_config_stops_before_any_job(workdir):

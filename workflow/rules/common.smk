@@ -55,9 +55,27 @@ RUN_ROWS = config["report"]["run_rows"]
 
 def committed_rows_stand(w):
     """Whether run w's committed rows stand for it (cgcivl.report.provenance.rows_stand_for_run)."""
-    cell = cell_of(w)
+    return rows_stand(cell_of(w))
+
+
+def rows_stand(cell):
     rows, evals = Path(f"{FIGS}/{cell.run_dir}.csv"), Path(f"{RESULTS}/{cell.run_dir}/eval.parquet")
     return _rows_stand(rows, _mtime(rows), evals, _mtime(evals), C.digest(C.resolve(config, cell)))
+
+
+def stale_records(cells):
+    """The committed records of `cells` (rows and the copies beside them) that do not stand for a run that
+    is not here: rows written under other hyperparameters than the config now gives the cell, or copies
+    left without their rows."""
+    def records(cell):
+        run = f"{FIGS}/{cell.run_dir}"
+        maps = sorted(str(p) for p in Path().glob(committed_value_map(cell, "*")))
+        return [p for p in (f"{run}.csv", f"{run}.json", committed_analysis(cell), *maps) if Path(p).exists()]
+
+    def stands_or_here(cell):
+        return rows_stand(cell) or Path(f"{RESULTS}/{cell.run_dir}/eval.parquet").exists()
+
+    return [path for cell in cells if not stands_or_here(cell) for path in records(cell)]
 
 
 @functools.lru_cache(maxsize=None)
@@ -89,13 +107,23 @@ def run_json_input(w):
 
 
 def analysis_rows_input(w):
-    """Rule analysis_rows' input: the run's section3.csv, or nothing where a committed copy exists, the
-    run's section3.csv is not here and the run's committed rows stand for it (the analysis is of that run)."""
+    """Rule analysis_rows' input: the run's section3.csv, or nothing where its committed copy stands."""
     cell = cell_of(w)
-    section3 = analysis_path(cell)
-    if Path(committed_analysis(cell)).exists() and not Path(section3).exists() and committed_rows_stand(w):
+    return _copy_input(analysis_path(cell), committed_analysis(cell), w)
+
+
+def value_map_rows_input(w):
+    """Rule value_map_rows' input: the run's value map, or nothing where its committed copy stands."""
+    cell = cell_of(w)
+    return _copy_input(value_map_path(cell, w.task), committed_value_map(cell, w.task), w)
+
+
+def _copy_input(made, committed, w):
+    """A copy rule's input: the file the run's analysis made, or nothing where a committed copy exists, the
+    made file is not here and the run's committed rows stand for it (the copy is of that run)."""
+    if Path(committed).exists() and not Path(made).exists() and committed_rows_stand(w):
         return []
-    return [section3]
+    return [made]
 
 
 # Rules run_rows, run_json and analysis_rows: as soon as their run is done, before any train job that is
@@ -103,7 +131,7 @@ def analysis_rows_input(w):
 # run's committable records would wait for all its training, and be lost with the machine.
 RECORD_PRIORITY = 10
 
-# Rules run_json and analysis_rows: a run's file copied beside its rows, or the committed copy kept where it
+# Rules run_json, analysis_rows and value_map_rows: a run's file copied beside its rows, or the committed copy kept where it
 # stands (no input: an empty --source); a run.json's copy names its dataset within the checkout
 # (--run-record-of, the working directory; empty for other files).
 KEEP_COPY = ("{params.python:q} -m cgcivl.report.provenance keep-copy {output:q} --source={params.source:q}"
@@ -154,6 +182,21 @@ def figure_evals(fig):
     return lambda w: figure_records(fig)
 
 
+def value_map_path(cell, task):
+    return f"{RESULTS}/value_maps/{cell.method}/{cell.dataset}/{cell.variant}/seed{cell.seed}/task{task}.parquet"
+
+
+def committed_value_map(cell, task):
+    return f"{FIGS}/value_maps/{cell.method}/{cell.dataset}/{cell.variant}/seed{cell.seed}/task{task}.parquet"
+
+
+def value_map_record(cell, task):
+    """What fig3 reads of a run's value map: the map, or its committed copy (written by value_map_rows) where
+    the config commits run rows: like a value analysis, a map needs the run's parameters, which do not
+    outlive the machine."""
+    return committed_value_map(cell, task) if RUN_ROWS else value_map_path(cell, task)
+
+
 FIGURE_LABELS = {"fig1": "Fig. 1", "fig3": "Fig. 3", "fig4": "Fig. 4", "fig5": "Fig. 5", "fig6": "Fig. 6"}
 
 
@@ -165,3 +208,12 @@ def figure_outputs(fig):
 # used by analysis.smk
 def analysis_path(cell):
     return f"{RESULTS}/analysis/{cell.method}/{cell.dataset}/{cell.variant}/seed{cell.seed}/section3.csv"
+
+
+# Stale committed records stop the workflow before any job. Snakemake would keep them and report their old
+# numbers: a job whose output exists is not run again for an input that is missing (the run they need).
+if RUN_ROWS and (STALE := stale_records(C.all_cells(config))):
+    sys.exit(f"error: {len(STALE)} committed run records do not stand for their runs (rows written under other "
+             f"hyperparameters than the config now gives the cell, or copies without their rows): "
+             f"{', '.join(STALE[:6])}{', ...' if len(STALE) > 6 else ''}. Delete them (git rm) to train those "
+             f"runs again.")

@@ -89,10 +89,31 @@ rule value_map:
         "../scripts/value_map.py"
 
 
+rule value_map_rows:
+    # One run's value map, copied where a config that commits run rows (report.run_rows) keeps it, as
+    # analysis_rows copies a value analysis: the map needs the run's parameters; the map itself is small.
+    localrule: True  # a copy: on the host, not a cluster job
+    priority: RECORD_PRIORITY
+    input:
+        value_map_rows_input,
+    output:
+        update(f"{FIGS}/value_maps/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/task{{task}}.parquet"),
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+        gpu=0,
+    params:
+        source=copy_source,
+        record_of="",  # a Parquet file, copied as it is
+        python=sys.executable,
+    shell:
+        KEEP_COPY
+
+
 rule fig3:
     input:
-        maps=lambda w: [f"{RESULTS}/value_maps/{c.method}/{c.dataset}/{c.variant}/seed{c.seed}/"
-                        f"task{C.figure_spec(config, 'fig3')['task']}.parquet" for c in C.figure_runs(config, "fig3")],
+        maps=lambda w: [value_map_record(c, C.figure_spec(config, "fig3")["task"]) for c in C.figure_runs(config, "fig3")],
     output:
         **figure_outputs("fig3"),
     params:
