@@ -4,6 +4,7 @@ ANALYSIS = config.get("analysis", {})
 
 
 rule pair_truth:
+    priority: RECORD_PRIORITY  # the value analyses wait for it
     input:
         dataset=f"{RESULTS}/datasets/{{dataset}}.npz",
     output:
@@ -22,6 +23,7 @@ rule pair_truth:
 
 
 rule value_analysis:
+    priority: RECORD_PRIORITY  # a run's parameters do not outlive the machine: read them once it is done
     input:
         run=f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/run.json",
         params=f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/params.msgpack",

@@ -126,9 +126,11 @@ def _copy_input(made, committed, w):
     return [made]
 
 
-# Rules run_rows, run_json and analysis_rows: as soon as their run is done, before any train job that is
-# ready too. Snakemake otherwise prefers the jobs with the larger input (a train job's dataset), so a long
-# run's committable records would wait for all its training, and be lost with the machine.
+# Rules run_rows, run_json, analysis_rows and value_map_rows, and the jobs the last two copy (value_analysis,
+# value_map, which read a run's parameters, and pair_truth, which value_analysis needs): as soon as their
+# run is done, before any train job that is ready too. Snakemake otherwise prefers the jobs with the larger
+# input (a train job's dataset), so a long run's committable records would wait for all its training, and
+# be lost with the machine.
 RECORD_PRIORITY = 10
 
 # Rules run_json, analysis_rows and value_map_rows: a run's file copied beside its rows, or the committed copy kept where it

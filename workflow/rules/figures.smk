@@ -73,6 +73,7 @@ rule performance_profile:
 
 
 rule value_map:
+    priority: RECORD_PRIORITY  # a run's parameters do not outlive the machine: read them once it is done
     input:
         run=f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/run.json",
         params=f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/params.msgpack",
