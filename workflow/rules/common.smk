@@ -119,8 +119,9 @@ def value_map_rows_input(w):
 
 
 def _copy_input(made, committed, w):
-    """A copy rule's input: the file the run's analysis made, or nothing where a committed copy exists, the
-    made file is not here and the run's committed rows stand for it (the copy is of that run)."""
+    """A copy rule's input: the file made from the run (its value analysis or value map), or nothing where
+    a committed copy exists, the made file is not here and the run's committed rows stand for it (the copy
+    is of that run)."""
     if Path(committed).exists() and not Path(made).exists() and committed_rows_stand(w):
         return []
     return [made]
@@ -133,9 +134,9 @@ def _copy_input(made, committed, w):
 # be lost with the machine.
 RECORD_PRIORITY = 10
 
-# Rules run_json, analysis_rows and value_map_rows: a run's file copied beside its rows, or the committed copy kept where it
-# stands (no input: an empty --source); a run.json's copy names its dataset within the checkout
-# (--run-record-of, the working directory; empty for other files).
+# Rules run_json, analysis_rows and value_map_rows: a run's file copied beside its rows, or the committed
+# copy kept where it stands (no input: an empty --source); a run.json's copy names its dataset within the
+# checkout (--run-record-of, the working directory; empty for other files).
 KEEP_COPY = ("{params.python:q} -m cgcivl.report.provenance keep-copy {output:q} --source={params.source:q}"
              " --run-record-of={params.record_of:q}")
 

@@ -114,7 +114,8 @@ rule value_map_rows:
 
 rule fig3:
     input:
-        maps=lambda w: [value_map_record(c, C.figure_spec(config, "fig3")["task"]) for c in C.figure_runs(config, "fig3")],
+        maps=lambda w: [value_map_record(cell, C.figure_spec(config, "fig3")["task"])
+                        for cell in C.figure_runs(config, "fig3")],
     output:
         **figure_outputs("fig3"),
     params:
