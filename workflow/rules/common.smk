@@ -58,8 +58,13 @@ def committed_rows_stand(w):
     return rows_stand(cell_of(w))
 
 
+def run_evals(cell):
+    """Where a run writes its evaluations: the file that says the run is here."""
+    return Path(f"{RESULTS}/{cell.run_dir}/eval.parquet")
+
+
 def rows_stand(cell):
-    rows, evals = Path(f"{FIGS}/{cell.run_dir}.csv"), Path(f"{RESULTS}/{cell.run_dir}/eval.parquet")
+    rows, evals = Path(f"{FIGS}/{cell.run_dir}.csv"), run_evals(cell)
     return _rows_stand(rows, _mtime(rows), evals, _mtime(evals), C.digest(C.resolve(config, cell)))
 
 
@@ -73,7 +78,7 @@ def stale_records(cells):
         return [p for p in (f"{run}.csv", f"{run}.json", committed_analysis(cell), *maps) if Path(p).exists()]
 
     def stands_or_here(cell):
-        return rows_stand(cell) or Path(f"{RESULTS}/{cell.run_dir}/eval.parquet").exists()
+        return rows_stand(cell) or run_evals(cell).exists()
 
     return [path for cell in cells if not stands_or_here(cell) for path in records(cell)]
 
