@@ -1,7 +1,7 @@
-# CGCIVL's open choices, chosen once by value accuracy (issue 18; REPRODUCTION.md, "Choosing CGCIVL's open
-# choices"): the default scale's sizes and steps, on the two large pointmaze datasets, with a seed Table 1
-# does not use, and no task evaluation at all (run.evaluate: false), so that nothing here is chosen by
-# success. Each run is scored by the Section 3 value analysis (rule value_analysis; rule selection
+# CGCIVL's open choices, chosen once by value accuracy (issue 18; REPRODUCTION.md, "CGCIVL's open choices,
+# chosen by value accuracy"): the default scale's sizes and steps, on the two large pointmaze datasets,
+# with a seed Table 1 does not use, and no task evaluation at all (run.evaluate: false), so that nothing
+# here is chosen by success. Each run is scored by the Section 3 value analysis (rule value_analysis; rule selection
 # gathers the table and applies the criterion declared in REPRODUCTION.md).
 name: select
 methods: [cgcivl]
