@@ -2,6 +2,7 @@
 #   snakemake --cores 2 table1                                   (default scale, config/config.yaml)
 #   snakemake --cores 2 table1 --configfile config/smoke.yaml    (CI scale, minutes)
 import functools
+import json
 import sys
 from pathlib import Path
 

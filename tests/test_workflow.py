@@ -105,7 +105,7 @@ def test_committed_run_rows_stand_for_runs_no_longer_here(tmp_path):
     # Stale rows stop the workflow, named: Snakemake would keep a file that exists and report its numbers.
     stale = snakemake(root, "-n", "--cores", "2", "table1", "--configfile", "config/long.yaml", check=False)
     assert stale.returncode != 0
-    assert "committed run records do not stand" in stale.stderr
+    assert "committed records do not stand" in stale.stderr
     assert "paper_figs/long/runs/qrl/pointmaze-large-stitch-v0/default/seed0.csv" in stale.stderr
     (root / "paper_figs" / "long" / "runs" / "qrl" / dataset / "default" / "seed0.csv").unlink()  # as told
     out = snakemake(root, "-n", "--cores", "2", "table1", "curves", "--configfile", "config/long.yaml").stdout
@@ -145,6 +145,34 @@ def test_committed_value_maps_stand_for_fig3s_runs_no_longer_here(tmp_path):
     orphan = snakemake(root, "-n", "--cores", "2", "fig3", *overlay, check=False)
     assert orphan.returncode != 0 and f"{standing.method}/{standing.dataset}/{standing.variant}" in orphan.stderr
 
+
+
+def test_committed_dataset_sidecars_stand_for_datasets_no_longer_here(tmp_path):
+    # Rule reproduction's wall-time table reads each dataset's sidecar (its collection time). With the records
+    # overlay it reads a committed copy (rule dataset_record), so a report of committed runs collects none of
+    # their datasets again for it; a copy of another protocol stops the workflow.
+    from cgcivl import config as C
+
+    root = copy_tracked(tmp_path / "clone")
+    cfg = C.load(REPO / "config" / "config.yaml")
+    collected, missing = "pointmaze-medium-navigate-v0", "pointmaze-medium-stitch-v0"
+    record = root / "paper_figs" / "default" / "datasets" / f"{collected}.npz.json"
+    record.parent.mkdir(parents=True)
+    protocol = C.dataset_protocol(cfg, collected, "results/default")
+    record.write_text(json.dumps({"protocol": protocol, "wall_time_s": 1.0}))
+    os.utime(record, (0, 0))  # older than the workflow's files, as a checkout may leave them
+    overlay = ["--configfile", "config/config.yaml", "config/run-records.yaml"]
+    standing = snakemake(root, "-n", "--cores", "2", str(record.relative_to(root)), *overlay)
+    assert "Nothing to be done" in standing.stdout + standing.stderr  # its copy stands: nothing collected
+    copied = snakemake(root, "-n", "--cores", "2", f"paper_figs/default/datasets/{missing}.npz.json", *overlay)
+    assert re.search(r"^dataset\s+1$", copied.stdout, re.M) and re.search(r"^dataset_record\s+1$", copied.stdout, re.M)
+    report = snakemake(root, "-n", "--cores", "2", "reproduction", *overlay).stdout
+    assert re.search(r"^dataset_record\s+5$", report, re.M)  # the six datasets' copies: one stands
+    reads = re.search(r"^rule reproduction:\n    input: (.*)$", report, re.M).group(1).split(", ")
+    assert str(record.relative_to(root)) in reads and not any(path.startswith("results/") for path in reads)
+    record.write_text(json.dumps({"protocol": {**protocol, "seed": protocol["seed"] + 1}}))
+    stale = snakemake(root, "-n", "--cores", "2", "reproduction", *overlay, check=False)
+    assert stale.returncode != 0 and str(record.relative_to(root)) in stale.stderr
 
 def test_bad_config_stops_before_any_job(workdir):
     bad = yaml.safe_load((REPO / "config" / "smoke.yaml").read_text())

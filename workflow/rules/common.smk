@@ -132,16 +132,46 @@ def _copy_input(made, committed, w):
     return [made]
 
 
+def dataset_sidecar(dataset):
+    return f"{RESULTS}/datasets/{dataset}.npz.json"
+
+
+def committed_sidecar(dataset):
+    return f"{FIGS}/datasets/{dataset}.npz.json"
+
+
+def sidecar_record(dataset):
+    """What a report reads of a dataset's collection (its protocol, files' hashes, wall time): its sidecar,
+    or the committed copy (written by dataset_record) where the config commits run rows, so that a report of
+    committed runs does not collect their datasets again for it."""
+    return committed_sidecar(dataset) if RUN_ROWS else dataset_sidecar(dataset)
+
+
+def sidecar_stands(dataset):
+    """Whether the committed copy of a dataset's sidecar was written under the protocol the config now
+    gives the dataset."""
+    committed = Path(committed_sidecar(dataset))
+    return (committed.exists()
+            and json.loads(committed.read_text()).get("protocol") == C.dataset_protocol(config, dataset, RESULTS))
+
+
+def dataset_record_input(w):
+    """Rule dataset_record's input: the dataset's sidecar, or nothing where a standing committed copy exists.
+    The copy is kept then even where the dataset has been collected again for training: the collection is
+    seeded (the same files, by their hashes), and a copy rewritten each time would change a committed file."""
+    return [] if sidecar_stands(w.dataset) else [dataset_sidecar(w.dataset)]
+
+
 # Rules run_rows, run_json, analysis_rows and value_map_rows, and the jobs the last two copy (value_analysis,
 # value_map, which read a run's parameters, and pair_truth, which value_analysis needs): as soon as their
 # run is done, before any train job that is ready too. Snakemake otherwise prefers the jobs with the larger
 # input (a train job's dataset), so a long run's committable records would wait for all its training, and
-# be lost with the machine.
+# be lost with the machine. Rule dataset_record likewise copies a sidecar as soon as its dataset is collected.
 RECORD_PRIORITY = 10
 
-# Rules run_json, analysis_rows and value_map_rows: a run's file copied beside its rows, or the committed
-# copy kept where it stands (no input: an empty --source); a run.json's copy names its dataset within the
-# checkout (--run-record-of, the working directory; empty for other files).
+# Rules run_json, analysis_rows, value_map_rows and dataset_record: a file copied beside the run rows, or
+# the committed copy kept where it stands (no input: an empty --source); a run.json's copy names its dataset
+# within the checkout (--run-record-of, the working directory; empty for other files).
 KEEP_COPY = ("{params.python:q} -m cgcivl.report.provenance keep-copy {output:q} --source={params.source:q}"
              " --run-record-of={params.record_of:q}")
 
@@ -218,10 +248,16 @@ def analysis_path(cell):
     return f"{RESULTS}/analysis/{cell.method}/{cell.dataset}/{cell.variant}/seed{cell.seed}/section3.csv"
 
 
+def stale_sidecars(datasets):
+    """The committed sidecar copies of `datasets` written under another protocol than the config now gives."""
+    return [committed_sidecar(d) for d in datasets if Path(committed_sidecar(d)).exists() and not sidecar_stands(d)]
+
+
 # Stale committed records stop the workflow before any job. Snakemake would keep them and report their old
 # numbers: a job whose output exists is not run again for an input that is missing (the run they need).
-if RUN_ROWS and (STALE := stale_records(C.all_cells(config))):
-    sys.exit(f"error: {len(STALE)} committed run records do not stand for their runs (rows written under other "
-             f"hyperparameters than the config now gives the cell, or copies without their rows): "
-             f"{', '.join(STALE[:6])}{', ...' if len(STALE) > 6 else ''}. Delete them (git rm) to train those "
-             f"runs again.")
+if RUN_ROWS and (STALE := stale_records(C.all_cells(config))
+                 + stale_sidecars(sorted({cell.dataset for cell in C.all_cells(config)}))):
+    sys.exit(f"error: {len(STALE)} committed records do not stand for their runs or datasets (rows written under "
+             f"other hyperparameters than the config now gives the cell, copies without their rows, or a "
+             f"dataset's sidecar of another protocol): {', '.join(STALE[:6])}{', ...' if len(STALE) > 6 else ''}. "
+             f"Delete them (git rm) to train those runs, or collect those datasets, again.")

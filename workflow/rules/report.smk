@@ -100,6 +100,28 @@ rule run_json:
         KEEP_COPY
 
 
+
+rule dataset_record:
+    # A dataset's sidecar (its protocol, files' hashes, collection time) copied where the config commits run
+    # rows: what rule reproduction reads of a dataset whose results/ are gone (`dataset_record_input`).
+    localrule: True  # a copy: on the host, not a cluster job
+    priority: RECORD_PRIORITY
+    input:
+        dataset_record_input,
+    output:
+        update(f"{FIGS}/datasets/{{dataset}}.npz.json"),
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+        gpu=0,
+    params:
+        source=copy_source,
+        record_of="",  # a JSON without paths, copied as it is
+        python=sys.executable,
+    shell:
+        KEEP_COPY
+
 SWEEP_FIGURES = [fig for fig in ("fig1", "fig4", "fig5", "fig6") if fig in FIGURE_RULES]
 SWEEP_EVALS = {fig: figure_records(fig) for fig in SWEEP_FIGURES}  # each sweep's runs
 SWEEP_POINTS = {fig: figure_points(fig) for fig in SWEEP_FIGURES}  # the variant each run stands for
@@ -119,7 +141,7 @@ rule reproduction:
         sweeps=sorted({path for paths in SWEEP_EVALS.values() for path in paths}),
         previous=[PREVIOUS["table1"]] if PREVIOUS else [],
         runs=f"{FIGS}/runs.csv",  # the runs' timings (wall time per phase)
-        sidecars=expand(rules.dataset.output.sidecar, dataset=REPORTED_DATASETS),  # as the rules name them
+        sidecars=[sidecar_record(dataset) for dataset in REPORTED_DATASETS],
         experts=expand(rules.expert.output.record, kind=REPORTED_EXPERTS),
     output:
         report_item(f"{FIGS}/reproduction_tables.md", "reproduction", "Reproduction", "the cited tables",
