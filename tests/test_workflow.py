@@ -146,7 +146,6 @@ def test_committed_value_maps_stand_for_fig3s_runs_no_longer_here(tmp_path):
     assert orphan.returncode != 0 and f"{standing.method}/{standing.dataset}/{standing.variant}" in orphan.stderr
 
 
-
 def test_committed_dataset_sidecars_stand_for_datasets_no_longer_here(tmp_path):
     # Rule reproduction's wall-time table reads each dataset's sidecar (its collection time). With the records
     # overlay it reads a committed copy (rule dataset_record), so a report of committed runs collects none of
@@ -173,6 +172,7 @@ def test_committed_dataset_sidecars_stand_for_datasets_no_longer_here(tmp_path):
     record.write_text(json.dumps({"protocol": {**protocol, "seed": protocol["seed"] + 1}}))
     stale = snakemake(root, "-n", "--cores", "2", "reproduction", *overlay, check=False)
     assert stale.returncode != 0 and str(record.relative_to(root)) in stale.stderr
+
 
 def test_bad_config_stops_before_any_job(workdir):
     bad = yaml.safe_load((REPO / "config" / "smoke.yaml").read_text())

@@ -7,7 +7,7 @@ rule dataset:
     output:
         train=f"{RESULTS}/datasets/{{dataset}}.npz",
         val=f"{RESULTS}/datasets/{{dataset}}-val.npz",
-        sidecar=f"{RESULTS}/datasets/{{dataset}}.npz.json",
+        sidecar=dataset_sidecar("{dataset}"),
     params:
         protocol=lambda w: C.dataset_protocol(config, w.dataset, RESULTS),
         progress=config["run"]["progress"],

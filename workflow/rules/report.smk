@@ -100,7 +100,6 @@ rule run_json:
         KEEP_COPY
 
 
-
 rule dataset_record:
     # A dataset's sidecar (its protocol, files' hashes, collection time) copied where the config commits run
     # rows: what rule reproduction reads of a dataset whose results/ are gone (`dataset_record_input`).
@@ -117,10 +116,11 @@ rule dataset_record:
         gpu=0,
     params:
         source=copy_source,
-        record_of="",  # a JSON without paths, copied as it is
+        record_of="",  # a JSON, copied as it is
         python=sys.executable,
     shell:
         KEEP_COPY
+
 
 SWEEP_FIGURES = [fig for fig in ("fig1", "fig4", "fig5", "fig6") if fig in FIGURE_RULES]
 SWEEP_EVALS = {fig: figure_records(fig) for fig in SWEEP_FIGURES}  # each sweep's runs
