@@ -255,8 +255,8 @@ def stale_sidecars(datasets):
 
 # Stale committed records stop the workflow before any job. Snakemake would keep them and report their old
 # numbers: a job whose output exists is not run again for an input that is missing (the run they need).
-if RUN_ROWS and (STALE := stale_records(C.all_cells(config))
-                 + stale_sidecars(sorted({cell.dataset for cell in C.all_cells(config)}))):
+ALL_CELLS = C.all_cells(config)
+if RUN_ROWS and (STALE := stale_records(ALL_CELLS) + stale_sidecars(sorted({cell.dataset for cell in ALL_CELLS}))):
     sys.exit(f"error: {len(STALE)} committed records do not stand for their runs or datasets (rows written under "
              f"other hyperparameters than the config now gives the cell, copies without their rows, or a "
              f"dataset's sidecar of another protocol): {', '.join(STALE[:6])}{', ...' if len(STALE) > 6 else ''}. "

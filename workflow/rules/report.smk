@@ -108,7 +108,7 @@ rule dataset_record:
     input:
         dataset_record_input,
     output:
-        update(f"{FIGS}/datasets/{{dataset}}.npz.json"),
+        update(committed_sidecar("{dataset}")),
     threads: 1
     resources:
         mem_mb=500,
