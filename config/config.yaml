@@ -37,8 +37,8 @@ overrides:
     eval_episodes: 10       # per task; paper: 50
 figures:                  # the paper's figures at this scale
   # 3 seeds per sweep point (issue 21): with one, every gap in Figs. 4-6 of the first default run sat inside
-  # one Table 1 cell's seed spread. The sweeps' seeds 1 and 2 are planned to run last, the first cut if the
-  # budget forces one (REPRODUCTION.md says which ran).
+  # one Table 1 cell's seed spread. The sweeps' seeds 1 and 2 ran after Table 1's runs (REPRODUCTION.md,
+  # "The current run (issue 21)").
   seeds: [0, 1, 2]
   fig1: {method: gcivl, datasets: [pointmaze-large-navigate-v0, pointmaze-large-stitch-v0], alphas: [0.1, 0.5, 0.9, 1.0]}
   fig3: {dataset: pointmaze-giant-stitch-v0, variant: alpha0.7, methods: [gcivl, cgcivl], seed: 0, task: 1}
