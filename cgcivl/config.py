@@ -495,6 +495,24 @@ def expert_hp(cfg: dict, kind: str) -> dict:
     return hp
 
 
+# Hyperparameters added after results were recorded, each with the value that reproduces those results: at
+# that value a key is left out of the config hash, so the records made before it existed still stand for
+# their runs; at any other value it enters the hash like every other key.
+ADDED_KEYS = {"distill_form": "regression", "distill_eps": 0.1, "split_by_trajectory": False}
+
+
+def config_hash(hp: dict) -> str:
+    """The config hash recorded with a run's results: `digest` of its hyperparameters, ADDED_KEYS at their
+    recorded values left out."""
+    return digest({k: v for k, v in hp.items() if k not in ADDED_KEYS or ADDED_KEYS[k] != v})
+
+
+def recorded_hyperparameters(run: dict) -> dict:
+    """A run record's hyperparameters (run.json), with the ADDED_KEYS it was recorded before at the values
+    that reproduce it."""
+    return {**ADDED_KEYS, **run["hyperparameters"]}
+
+
 def digest(obj) -> str:
     """A short stable hash of a JSON-serialisable object (the config hash recorded with results)."""
     blob = json.dumps(obj, sort_keys=True, separators=(",", ":")).encode()

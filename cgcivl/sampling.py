@@ -149,6 +149,8 @@ def sample_batch(key, data: GCData, spec: BatchSpec) -> dict:
         rows = sample_goal_idxs(jax.random.fold_in(k_hier, i + 1), data, idxs, goal_spec)
         batch[f"{name}_goals"] = data.observations[rows]
         batch[f"{name}_goal_idxs"] = rows
+        # Section 3's in-trajectory pairs: the goal is the state itself or a later one of its trajectory
+        batch[f"{name}_goal_in_trajectory"] = (data.traj_end[rows] == data.traj_end[idxs]) & (rows >= idxs)
     if spec.subgoal_steps is not None:
         hier = hierarchical_goal_idxs(k_hier, data, idxs, spec.actor, spec.subgoal_steps)
         batch.update(hier)

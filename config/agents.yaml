@@ -185,6 +185,10 @@ cgcivl:
   distill_mask_low: -0.5    # a symmetric dead zone on V_v - V_d (Appendix C.2's range): pairs within half a
   distill_mask_high: 0.5    #   step are not distilled; one-sided [0, 1] biased V_d low and ratcheted V_v down
   dist_value: discounted    # V_d = -(1 - gamma^d) / (1 - gamma): bounded by the floor like V_v (neg_distance: -d)
+  distill_form: regression  # Eq. 12's distillation as a squared error (as written), or `constrained`: the penalty
+                            #   minimised subject to E[relu(V_v - V_d)^2] <= distill_eps on the distillation pairs
+  distill_eps: 0.1          #   (a Lagrange multiplier holds it, as QRL's; read only when constrained)
+  split_by_trajectory: false  # true: distil on in-trajectory pairs only, align V_v on cross-trajectory ones only
   policy_value: theta_v     # advantages for Eq. 14/15 from V_theta_v (Section 4.3.2), or theta_d
   flat_alpha: 10.0          # `nohf`'s flat AWR temperature: GCIVL's (OGBench's tuned value for the same advantage)
   hierarchical: true        # false = the `nohf` ablation

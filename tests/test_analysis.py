@@ -3,7 +3,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from cgcivl.analysis.pairs import choose_cell_size, ground_truth, summarise
+from cgcivl.analysis.pairs import advantage_signs, choose_cell_size, ground_truth, summarise, trajectory_ends
 from cgcivl.analysis.selection import run_scores, selection_table, variant_description
 from cgcivl import config as C
 from cgcivl.agents import AGENTS
@@ -40,6 +40,53 @@ def test_ground_truth_on_a_handmade_dataset_is_exact():
     unc = pairs.pair_class == "unconnected"
     np.testing.assert_allclose(pairs.v_true[unc], -10.0)
     np.testing.assert_allclose(pairs.v_true[~unc], -(1 - 0.9 ** expected[~unc]) / 0.1)
+
+
+def test_step_distances_are_exact_on_a_handmade_dataset():
+    """Each pair's next state is one step on (its distance to the goal one less when the goal lies ahead),
+    and its subgoal k steps on, cut at the trajectory's last row."""
+    d = segments_dataset([(0, 6), (4, 10), (20, 30)], copies=3)
+    pairs, info = ground_truth(d, 0.9, num_sources=60, goals_per_source=16, subgoal_steps=3)
+    assert info["subgoal_steps"] == 3
+    state = lambda rows: np.round(d["observations"][rows, 0] * 30 - 0.5).astype(int)  # noqa: E731
+    s, g, sub = state(pairs.source.to_numpy()), state(pairs.goal.to_numpy()), state(pairs.subgoal.to_numpy())
+    region = lambda x: np.where(x < 20, 0, 1)  # noqa: E731
+    dist = lambda a: np.where((g >= a) & (region(g) == region(a)), g - a, np.inf)  # noqa: E731
+    last_row = trajectory_ends(d["terminals"])[pairs.source.to_numpy()]  # its state: the segment's b - 1
+    np.testing.assert_array_equal(pairs.subgoal, np.minimum(pairs.source + 3, last_row))
+    assert (sub == np.minimum(s + 3, state(last_row))).all() and (sub - s < 3).any()
+    np.testing.assert_array_equal(pairs.subgoal_hops.to_numpy(), dist(sub))
+    np.testing.assert_array_equal(pairs.next_hops.to_numpy(), dist(s + 1))
+
+
+def test_advantage_signs_count_agreement_by_class_band_and_step():
+    """Six pairs: hops 2, 4, 6, 8 (the median 5 splits near from far), one tie and one unconnected left out."""
+    inf = np.inf
+    pairs = pd.DataFrame({
+        "pair_class": ["in_trajectory", "connected", "connected", "in_trajectory", "connected", "unconnected"],
+        "hops": [2.0, 4.0, 6.0, 8.0, 5.0, inf],
+        "next_hops": [1.0, 5.0, 5.0, 7.0, 5.0, inf],      # gains +1, -1, +1, +1, 0 (a tie), -
+        "subgoal_hops": [0.0, 1.0, 9.0, 3.0, 4.0, inf],   # gains +2, +3, -3, +5, +1, -
+        "V": [-2.0, -4.0, -6.0, -8.0, -5.0, -10.0],
+        "V@transition": [-1.0, -3.0, -7.0, -7.0, -4.0, -10.0],  # signs +, + (wrong), - (wrong), +, (tie)
+        "V@subgoal": [-1.0, -1.0, -9.0, -9.0, -4.0, -9.0],      # signs +, +, -, - (wrong), +
+    })
+    rows = advantage_signs(pairs, ["V"], tie_steps=1.0).set_index(["step", "goal_class", "band"])
+    assert set(rows.pair_class) == {"advantage_sign"} and (rows.far_from_hops == 5.0).all()
+    tr = rows.loc["transition"]
+    assert tr.loc[("all", "all"), "pairs"] == 4 and tr.loc[("all", "all"), "sign_accuracy"] == pytest.approx(0.5)
+    assert tr.loc[("in_trajectory", "all"), "sign_accuracy"] == 1.0
+    assert tr.loc[("connected", "all"), "sign_accuracy"] == 0.0
+    assert tr.loc[("all", "near"), "pairs"] == 2 and tr.loc[("all", "near"), "sign_accuracy"] == pytest.approx(0.5)
+    sub = rows.loc["subgoal"]
+    assert sub.loc[("all", "all"), "pairs"] == 5 and sub.loc[("all", "all"), "sign_accuracy"] == pytest.approx(0.8)
+    assert sub.loc[("all", "far"), "sign_accuracy"] == pytest.approx(0.5)
+    assert sub.loc[("connected", "near"), "sign_accuracy"] == 1.0
+    # the exact value -D orders every step; +D none
+    for v, expected in ((lambda h: -h, 1.0), (lambda h: h, 0.0)):
+        exact = pairs.assign(**{"V": v(pairs.hops), "V@transition": v(pairs.next_hops), "V@subgoal": v(pairs.subgoal_hops)})
+        acc = advantage_signs(exact.iloc[:5], ["V"]).query("goal_class == 'all' and band == 'all'").sign_accuracy
+        assert (acc == expected).all()
 
 
 def summary_of(errors: dict, pairs_per_class=100, unconnected=20, below=0.0) -> pd.DataFrame:
@@ -102,12 +149,14 @@ def test_value_methods_are_the_agents_with_a_goal_value():
 def test_section3_report_gathers_every_run_and_renders_each_class(tmp_path):
     pairs = pd.DataFrame({"source": [0, 0, 0, 1, 1], "pair_class": ["in_trajectory", "connected", "unconnected",
                                                                     "connected", "unconnected"],
-                          "v_true": [-1.0, -5.0, -100.0, -3.0, -100.0]})
+                          "v_true": [-1.0, -5.0, -100.0, -3.0, -100.0], "hops": [1.0, 5.0, np.inf, 3.0, np.inf],
+                          "next_hops": [0.0, 4.0, np.inf, 4.0, np.inf], "subgoal_hops": [2.0, 3.0, np.inf, 1.0, np.inf]})
     paths = []
     for run, offset in (("gcivl/d/default/0", -1.0), ("qrl/d/default/0", 2.0)):
-        frame = pairs.assign(V=pairs.v_true + offset)
-        summary = summarise(frame, ["V"], floor=-100.0, floor_margin=5.0)
+        frame = pairs.assign(V=pairs.v_true + offset, **{"V@transition": -pairs.next_hops, "V@subgoal": -pairs.subgoal_hops})
+        summary = pd.concat([summarise(frame, ["V"], floor=-100.0, floor_margin=5.0), advantage_signs(frame, ["V"])])
         summary.insert(0, "run", run)
+        assert run_scores(summary)["below_floor_d"] == 0.0  # (V is scored as "_d"); advantage rows are no class
         paths.append(tmp_path / f"{run.split('/')[0]}.csv")
         summary.to_csv(paths[-1], index=False)
     out = write_section3_report(paths, tmp_path / "out" / "section3", "t")
@@ -116,7 +165,10 @@ def test_section3_report_gathers_every_run_and_renders_each_class(tmp_path):
     assert connected.loc["gcivl/d/default/0", "error_mean"] == pytest.approx(-1.0)
     assert connected.loc["qrl/d/default/0", "error_mean"] == pytest.approx(2.0)
     md = (tmp_path / "out" / "section3.md").read_text()
-    assert md.count("| gcivl/d/default/0 |") == 4  # three pair classes and the ranking row
+    assert md.count("| gcivl/d/default/0 |") == 6  # three pair classes, the ranking row, two advantage steps
+    # transition advantages of gcivl's V = (-2, -6, -4) -> (0, -4, -4) on the three connected pairs (hops 1, 5,
+    # 3; median 3): +2, +2, 0 against true gains +1, +1, -1: right, right, wrong (the near cross-trajectory one)
+    assert "| gcivl/d/default/0 | V | transition | 1 | 0.5 | 1 | 0.5 | 1 | 0.667 | 3 | 3 |" in md
     assert (tmp_path / "out" / "section3.csv").exists()
     with pytest.raises(ValueError, match="no runs"):
         write_section3_report([], tmp_path / "none", "t")

@@ -108,6 +108,58 @@ def test_eq12_and_eq13_on_a_hand_computed_batch():
     assert loss == pytest.approx(0.25 + 2.5 + 0.5 - 0.4)
 
 
+def test_constrained_distillation_on_a_hand_computed_batch():
+    """`distill_form: constrained`: Eq. 12's distillation as the constraint E[relu(V_v - V_d)^2] <= eps, held
+    by lambda = exp(log_lambda); the penalty and Eq. 13 as before."""
+    agent = stubbed_agent(rho=0.5, eta=0.1, penalty_phi="linear", distill_form="constrained", distill_eps=0.1,
+                          discount=0.5, expectile=0.5)
+    params = {"goal_rep": 0.0, "value": 0.0, "dist": 0.0, "log_lambda": {"value": jnp.log(2.0)}}
+    batch = hand_batch(**TWO_ROWS)
+    loss, info = agent.total_loss(params, {"value": 0.0}, batch, jax.random.PRNGKey(0))
+    # distillation pairs: V_v = (-3, 0), V_d = (-4, 0): relu(V_v - V_d)^2 = (1, 0), violation 0.5. With
+    # lambda 2: primal 2 * 0.5 = 1, dual 2 * (0.1 - 0.5) = -0.8; penalty and Eq. 13 as in the test above.
+    assert float(info["distill_loss"]) == pytest.approx(0.5) and float(info["lambda"]) == pytest.approx(2.0)
+    assert float(loss) == pytest.approx(0.25 + 2.5 + 1.0 - 0.8 - 0.4, rel=1e-6)
+    # lambda rises while the constraint is violated (d loss / d log_lambda = lambda (eps - violation) < 0),
+    # and V_d above V_v is not pulled down: only the penalty moves it then
+    grads = jax.grad(lambda p: agent.total_loss(p, {"value": 0.0}, batch, jax.random.PRNGKey(0))[0])(params)
+    assert float(grads["log_lambda"]["value"]) == pytest.approx(2.0 * (0.1 - 0.5), rel=1e-6)
+    below = {**params, "dist": -2.0}  # V_d = 2 - 2 |g - s| >= V_v on both pairs: no violation
+    _, info = agent.total_loss(below, {"value": 0.0}, batch, jax.random.PRNGKey(0))
+    assert float(info["distill_loss"]) == 0.0
+
+
+def test_split_by_trajectory_distils_in_trajectory_pairs_and_aligns_cross_ones():
+    """`split_by_trajectory`: the distillation on the distillation pairs flagged in-trajectory only, the
+    alignment on the random pairs not flagged only."""
+    agent = stubbed_agent(rho=0.5, eta=0.1, penalty_phi="linear", distill_mask_low=0.0, distill_mask_high=0.0,
+                          discount=0.5, expectile=0.5, split_by_trajectory=True)
+    batch = hand_batch(**TWO_ROWS)
+    batch["distill_goal_in_trajectory"] = jnp.array([True, False])
+    batch["random_goal_in_trajectory"] = jnp.array([True, False])
+    _, info = losses(agent, batch)
+    # distillation: row 0 only, error 1 -> 1; alignment: row 1 only: members (-1 + 2)^2 = 1 and (-2 + 2)^2 = 0
+    assert info["distill_loss"] == pytest.approx(1.0)
+    assert info["align_loss"] == pytest.approx(0.5 * 1.0)
+    batch["random_goal_in_trajectory"] = jnp.array([True, True])  # no cross pair: no alignment
+    assert losses(agent, batch)[1]["align_loss"] == 0.0
+
+
+def test_regression_is_the_recorded_form_and_keeps_the_recorded_config_hash():
+    """The two distillation keys at their recorded values leave a cell's config hash as it was before they
+    existed (the committed records of CGCIVL's runs carry it); another value changes it."""
+    cfg = C.load(REPO / "config" / "config.yaml")
+    hp = C.resolve(cfg, C.Cell("cgcivl", "pointmaze-large-stitch-v0", "default", 0))
+    assert {k: hp[k] for k in C.ADDED_KEYS} == {"distill_form": "regression", "distill_eps": 0.1, "split_by_trajectory": False}
+    before = {k: v for k, v in hp.items() if k not in C.ADDED_KEYS}
+    assert C.config_hash(hp) == C.digest(before)
+    assert C.config_hash({**hp, "distill_form": "constrained"}) != C.config_hash(hp)
+    assert C.config_hash({**hp, "distill_eps": 0.2}) != C.config_hash(hp)
+    assert C.config_hash({**hp, "split_by_trajectory": True}) != C.config_hash(hp)
+    with pytest.raises(ValueError, match="distill_form 'hard': allowed"):
+        make_agent("cgcivl", {**hp, "distill_form": "hard"}, action_dim=2)
+
+
 def test_td_targets_read_the_online_phi():
     """Eq. 11's targets: the target MLP on the *online* phi. With the stub, phi's parameter and the MLPs'
     are offsets on every value: phi's offset o moves the online value and the targets alike, the online

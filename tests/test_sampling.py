@@ -70,3 +70,19 @@ def test_reward_and_mask_rule(data):
     positive = sampling.BatchSpec(64, spec(0.2, 0.5), spec(0.0, 1.0), gc_negative=False)
     b = sampling.sample_batch(jax.random.PRNGKey(6), data, positive)
     np.testing.assert_array_equal(np.asarray(b["rewards"]), np.asarray(b["idxs"] == b["value_goal_idxs"], float))
+
+
+def test_extra_goal_sets_flag_their_in_trajectory_pairs(data):
+    """A named goal set's `<name>_goal_in_trajectory`: the goal row is the state's own or a later one of its
+    trajectory. Random goals over 50 trajectories of 39 rows land there about 20 / 1950 of the time on average
+    (half a trajectory ahead); current and trajectory goals always."""
+    extra = (("random", spec(0.0, 0.0)), ("mixed", spec(0.2, 0.5)))
+    bspec = sampling.BatchSpec(20_000, spec(0.2, 0.5), spec(0.0, 1.0), True, None, extra)
+    batch = sampling.sample_batch(jax.random.PRNGKey(3), data, bspec)
+    idxs, ends = np.asarray(batch["idxs"]), np.asarray(data.traj_end)
+    for name, _ in extra:
+        rows, flag = np.asarray(batch[f"{name}_goal_idxs"]), np.asarray(batch[f"{name}_goal_in_trajectory"])
+        np.testing.assert_array_equal(flag, (ends[rows] == ends[idxs]) & (rows >= idxs))
+    random = np.asarray(batch["random_goal_in_trajectory"]).mean()
+    assert random == pytest.approx(20 / 1950, abs=0.004)
+    assert np.asarray(batch["mixed_goal_in_trajectory"]).mean() >= 0.7  # 0.2 + 0.5 + the random ones

@@ -97,7 +97,7 @@ def test_committed_run_rows_stand_for_runs_no_longer_here(tmp_path):
         cell = C.Cell(method, dataset, "default", seed)
         rows = pd.DataFrame({"method": method, "dataset": dataset, "variant": "default", "seed": seed,
                              "step": [800_000, 900_000, 1_000_000], "success_at_step": [10.0, 20.0, 30.0],
-                             "success": 20.0, "config_hash": config_hash or C.digest(C.resolve(cfg, cell))})
+                             "success": 20.0, "config_hash": config_hash or C.config_hash(C.resolve(cfg, cell))})
         path = root / "paper_figs" / "long" / f"{cell.run_dir}.csv"
         path.parent.mkdir(parents=True, exist_ok=True)
         rows.to_csv(path, index=False)
@@ -127,7 +127,7 @@ def test_committed_value_maps_stand_for_fig3s_runs_no_longer_here(tmp_path):
     for cell in (standing, unmapped):
         rows = figs / f"{cell.run_dir}.csv"
         rows.parent.mkdir(parents=True, exist_ok=True)
-        rows.write_text(pd.DataFrame({"config_hash": [C.digest(C.resolve(cfg, cell))]}).to_csv(index=False))
+        rows.write_text(pd.DataFrame({"config_hash": [C.config_hash(C.resolve(cfg, cell))]}).to_csv(index=False))
     value_map = figs / "value_maps" / standing.method / standing.dataset / standing.variant / f"seed{standing.seed}"
     value_map.mkdir(parents=True)
     (value_map / f"task{task}.parquet").write_text("a committed map")

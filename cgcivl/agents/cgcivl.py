@@ -10,6 +10,21 @@ Two value networks (Section 4.3.1, quasimetric distillation):
            V_v - V_d lies inside [distill_mask_low, distill_mask_high] (Appendix C.2), plus the penalty
            eta * E_{g' ~ p_rand}[phi(V_d(s, g'))] with phi monotone increasing and convex in V (Appendix
            C.2), which pushes the values of random (mostly unconnected) pairs down.
+           `distill_form` reads Eq. (12)'s first term one of two ways:
+             'regression'   the squared error above, weighted 1 against the penalty (Eq. 12 as written);
+             'constrained'  a constraint, not a regression: minimise the penalty subject to
+                            E_{g ~ p_m^alpha_d}[relu(V_v(s, g) - V_d(s, g))^2] <= distill_eps, held by a
+                            Lagrange multiplier lambda = exp(log_lambda) that ascends while the constraint
+                            is violated (QRL's dual, `common.dual_loss`). V_d is then the most conservative
+                            quasimetric value that stays at or above V_v where V_v is trusted (Prop. 4.2):
+                            the penalty sets its level on unconnected pairs (Prop. 4.3), the triangle
+                            inequality its floor on connected ones (Prop. 4.4), and V_d is never pulled
+                            down by V_v (only the penalty moves it down).
+           `split_by_trajectory` (a reading of which pairs each term is for): the distillation (or its
+           constraint) on the in-trajectory distillation pairs only, the pairs Prop. 4.2 says TD estimates
+           well, and Eq. (13)'s alignment on the cross-trajectory random pairs only, the pairs the
+           quasimetric and the penalty are there to correct; V_v on in-trajectory pairs is then trained by
+           TD alone, so V_d's anchor never moves with V_d.
            f is `dist_value`: 'neg_distance' f(d) = -d (the paper's V = -d, Eq. 7), or 'discounted'
            f(d) = -(1 - gamma^d) / (1 - gamma), d a distance in steps: bounded below by the discount floor
            -1 / (1 - gamma) like every discounted value, and still a quasimetric value (f is concave,
@@ -38,13 +53,14 @@ import jax
 import jax.numpy as jnp
 
 from cgcivl import nets
-from cgcivl.agents.common import State, apply_gradients, init_state, make_optimizer
+from cgcivl.agents.common import State, apply_gradients, dual_loss, init_state, make_optimizer
 from cgcivl.agents.gcivl import expectile_td_loss
 from cgcivl.agents.hiql import SubgoalRepValue
 from cgcivl.agents.policies import FlatAWR, Hierarchical
 from cgcivl.sampling import GoalSpec
 
 DIST_VALUES = ("neg_distance", "discounted")
+DISTILL_FORMS = ("regression", "constrained")
 
 
 def penalty_phi(v, kind: str, scale: float, offset: float):
@@ -76,12 +92,26 @@ def in_mask_band(err, mask_low: float | None, mask_high: float | None):
     return (err >= mask_low) & (err <= mask_high)
 
 
-def distillation_loss(v_target, v_d, mask_low: float | None, mask_high: float | None):
+def weighted_mean(x, weights=None):
+    """Mean of `x` over its last axis, or its `weights`-weighted mean (0 where no weight)."""
+    if weights is None:
+        return jnp.mean(x, axis=-1)
+    return jnp.sum(x * weights, axis=-1) / jnp.maximum(jnp.sum(weights), 1.0)
+
+
+def distillation_loss(v_target, v_d, mask_low: float | None, mask_high: float | None, weights=None):
     """Eq. (12)'s first term: mean of (V_v - V_d)^2, leaving out pairs whose error V_v - V_d lies in
-    [mask_low, mask_high] (Appendix C.2's mask). Returns (loss, fraction masked)."""
+    [mask_low, mask_high] (Appendix C.2's mask), over the pairs of `weights` (all if None). Returns (loss,
+    fraction masked)."""
     err = v_target - v_d
     masked = in_mask_band(err, mask_low, mask_high)
-    return jnp.mean(jnp.where(masked, 0.0, err**2)), masked.mean()
+    return weighted_mean(jnp.where(masked, 0.0, err**2), weights), masked.mean()
+
+
+def distillation_violation(v_target, v_d, weights=None):
+    """The constrained form's constraint: mean relu(V_v - V_d)^2 (V_d below V_v counted only) over the
+    pairs of `weights` (all if None)."""
+    return weighted_mean(jax.nn.relu(v_target - v_d) ** 2, weights)
 
 
 def value_diagnostics(v_v: dict, v_d: dict, floor: float, mask_low: float, mask_high: float) -> dict:
@@ -106,8 +136,12 @@ class CGCIVL:
             raise ValueError("cgcivl policy_value 'theta_d' needs quasimetric_distillation: true")
         if hp["dist_value"] not in DIST_VALUES:
             raise ValueError(f"cgcivl dist_value {hp['dist_value']!r}: allowed {list(DIST_VALUES)}")
+        if hp["distill_form"] not in DISTILL_FORMS:
+            raise ValueError(f"cgcivl distill_form {hp['distill_form']!r}: allowed {list(DISTILL_FORMS)}")
         self.hp, self.batched = hp, batched
         self.qd = hp["quasimetric_distillation"]
+        self.constrained = self.qd and hp["distill_form"] == "constrained"
+        self.split = self.qd and hp["split_by_trajectory"]
         self.hierarchical = hp["hierarchical"]
         self.floor = -1.0 / (1.0 - hp["discount"])
         dims, actor_dims = tuple(hp["value_hidden_dims"]), tuple(hp["actor_hidden_dims"])
@@ -127,6 +161,8 @@ class CGCIVL:
         params = {**self.value_net.init(k_v, observations, goals), **self.policy.init(k_pi, observations, goals)}
         if self.qd:
             params["dist"] = self.dist_net.init(k_d, observations, goals)["params"]
+        if self.constrained:
+            params["log_lambda"] = nets.Scalar(0.0).init(k_d)["params"]
         return init_state(k_state, params, ("value",), self.optimizer)
 
     # --- the two value functions -------------------------------------------------------------------
@@ -170,28 +206,45 @@ class CGCIVL:
         return penalty_phi(v, hp["penalty_phi"], hp["penalty_phi_scale"], hp["penalty_phi_offset"])
 
     # --- losses, on values ------------------------------------------------------------------------------
+    def pair_weights(self, batch, goal_set: str, in_trajectory: bool):
+        """With `split_by_trajectory`, 1 on the pairs of `goal_set` whose goal is (`in_trajectory`) or is
+        not on the state's own trajectory later on, else 0; None (every pair) without it."""
+        if not self.split:
+            return None
+        inside = batch[f"{goal_set}_goal_in_trajectory"]
+        return (inside if in_trajectory else ~inside).astype(jnp.float32)
+
     def theta_v_loss(self, v, v_t, next_v_t, v_rand, v_d_rand, batch):
         """Eq. (13) for theta_v: expectile TD (Eq. 11) of the twin V_v(s, g) `v` onto the target's values, plus
-        rho * mean (V_v(s, g') - V_d(s, g'))^2 on random goals (V_d without gradient); with `noqd`
-        (`v_d_rand` None), Eq. (11) plus eta * E[phi(V_v(s, g'))] (Eq. 10 unconstrained). Twin values [2, B]."""
+        rho * mean (V_v(s, g') - V_d(s, g'))^2 on random goals (V_d without gradient; cross-trajectory ones
+        only with `split_by_trajectory`); with `noqd` (`v_d_rand` None), Eq. (11) plus eta * E[phi(V_v(s,
+        g'))] (Eq. 10 unconstrained). Twin values [2, B]."""
         hp = self.hp
         td = expectile_td_loss(v, v_t, next_v_t, batch["rewards"], batch["masks"], hp["discount"], hp["expectile"])
         if v_d_rand is not None:
-            extra, name = hp["rho"] * ((v_rand - jax.lax.stop_gradient(v_d_rand)) ** 2).mean(1).sum(), "align_loss"
+            align = weighted_mean((v_rand - jax.lax.stop_gradient(v_d_rand)) ** 2, self.pair_weights(batch, "random", False))
+            extra, name = hp["rho"] * align.sum(), "align_loss"
         else:
             extra, name = hp["eta"] * self.phi(v_rand).mean(1).sum(), "penalty_loss"
         info = {"td_loss": td, name: extra, "v_mean": v.mean(), "v_random_goal": v_rand.mean()}
         return td + extra, info
 
-    def theta_d_loss(self, v_target, v_d, v_d_rand):
-        """Eq. (12) for theta_d: masked distillation of V_v (`v_target`, no gradient) into V_d on p_m^alpha_d
-        pairs + eta * E[phi(V_d(s, g'))]. Values [B]."""
+    def theta_d_loss(self, v_target, v_d, v_d_rand, log_lambda=None, weights=None):
+        """Eq. (12) for theta_d: eta * E[phi(V_d(s, g'))] plus, on p_m^alpha_d pairs (those of `weights`),
+        the masked distillation of V_v (`v_target`, no gradient) into V_d ('regression'), or lambda times
+        the constraint's violation with lambda's own dual loss ('constrained'; `log_lambda` its
+        parameters). Values [B]."""
         hp = self.hp
-        distill, masked = distillation_loss(jax.lax.stop_gradient(v_target), v_d, hp["distill_mask_low"],
-                                            hp["distill_mask_high"])
+        v_target = jax.lax.stop_gradient(v_target)
         penalty = hp["eta"] * self.phi(v_d_rand).mean()
-        return distill + penalty, {"distill_loss": distill, "penalty_loss": penalty, "distill_masked": masked,
-                                   "vd_mean": v_d.mean(), "vd_random_goal": v_d_rand.mean()}
+        info = {"penalty_loss": penalty, "vd_mean": v_d.mean(), "vd_random_goal": v_d_rand.mean()}
+        if self.constrained:
+            lam = jnp.exp(nets.Scalar(0.0).apply({"params": log_lambda}))
+            violation = distillation_violation(v_target, v_d, weights)
+            distill, lam_loss = dual_loss(violation, lam, hp["distill_eps"])
+            return distill + lam_loss + penalty, {**info, "distill_loss": violation, "lambda": lam}
+        distill, masked = distillation_loss(v_target, v_d, hp["distill_mask_low"], hp["distill_mask_high"], weights)
+        return distill + penalty, {**info, "distill_loss": distill, "distill_masked": masked}
 
     def total_loss(self, params, target_params, batch, rng):
         """Algorithm 1's four losses, summed (each network's gradient comes from its own loss). Each network
@@ -214,7 +267,8 @@ class CGCIVL:
             v_d = self.v_theta_d_sets(params["dist"], {"distill": (obs, batch["distill_goals"]),
                                                        "random": (obs, batch["random_goals"]),
                                                        "td": (obs, batch["value_goals"])}, frozen=("td",))
-            loss, info = self.theta_d_loss(frozen_v["distill"], v_d["distill"], v_d["random"])
+            loss, info = self.theta_d_loss(frozen_v["distill"], v_d["distill"], v_d["random"], params.get("log_lambda"),
+                                           self.pair_weights(batch, "distill", True))
             v_v["distill"] = frozen_v["distill"]
         v_loss, v_info = self.theta_v_loss(v, v_t, next_v_t, v_rand, v_d.get("random"), batch)
         if policy_from_v:

@@ -43,6 +43,14 @@ def apply_gradients(state: State, loss_fn: Callable, batch, optimizer, tau: floa
     return State(params, target, opt_state, rng, state.step + 1), info
 
 
+def dual_loss(violation, lam, eps):
+    """A constraint E[...] = `violation` <= `eps` held by a Lagrange multiplier `lam`: (the primal term
+    sg(lam) * violation, the dual term lam * (eps - sg(violation))); descending the dual term raises lam
+    while the constraint is violated and lowers it while it holds."""
+    sg = jax.lax.stop_gradient
+    return violation * sg(lam), lam * (eps - sg(violation))
+
+
 def awr_weight(adv, alpha, max_weight: float = 100.0):
     """Advantage-weighted regression weight exp(alpha * adv), clipped at `max_weight` (OGBench: 100)."""
     return jnp.minimum(jnp.exp(alpha * adv), max_weight)

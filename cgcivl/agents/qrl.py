@@ -16,8 +16,8 @@ import jax
 import jax.numpy as jnp
 
 from cgcivl import nets
-from cgcivl.agents.common import (State, apply_gradients, awr_weight, clip_actions, init_state, make_optimizer,
-                                  policy_actions)
+from cgcivl.agents.common import (State, apply_gradients, awr_weight, clip_actions, dual_loss, init_state,
+                                  make_optimizer, policy_actions)
 
 
 def qrl_value_losses(d_neg, d_pos, lam, eps):
@@ -26,9 +26,8 @@ def qrl_value_losses(d_neg, d_pos, lam, eps):
     dual = lam * (eps - sg(mean relu(d_pos - 1)^2)), so lam grows while the constraint is violated."""
     d_neg_loss = (100.0 * jax.nn.softplus(5.0 - d_neg / 100.0)).mean()
     d_pos_loss = (jax.nn.relu(d_pos - 1.0) ** 2).mean()
-    value_loss = d_neg_loss + d_pos_loss * jax.lax.stop_gradient(lam)
-    lam_loss = lam * (eps - jax.lax.stop_gradient(d_pos_loss))
-    return value_loss, lam_loss, d_pos_loss
+    constraint, lam_loss = dual_loss(d_pos_loss, lam, eps)
+    return d_neg_loss + constraint, lam_loss, d_pos_loss
 
 
 class QRL:

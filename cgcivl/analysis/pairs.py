@@ -15,6 +15,13 @@ measures the mean distance of the pairs at cell sizes of 2, 1, 1/2, 1/4 and 1/8 
 takes the size where the answer changes least against its neighbours; that change is the truth's stated
 error (`truth_error`, relative). On pointmaze-large-stitch the plateau is at half a median step (REPRODUCTION.md).
 
+The policies read value *differences* (Eqs. 14, 15): the advantage V(x, g) - V(s, g) of a step x of the
+dataset from s, either its next state s' (the low level's and a flat policy's advantage) or the subgoal
+s_{t+k} of the same trajectory (the high level's). `advantage_signs` scores, per pair (s, g) of the sample,
+whether sign(V(x, g) - V(s, g)) agrees with sign(D(s, g) - D(x, g)), D the shortest path of the truth
+below; pairs whose |D(s, g) - D(x, g)| is under `tie_steps` (near-ties, inside the truth's resolution) and
+pairs with D infinite are left out. Goals are "near" or "far" by D(s, g) against the sample's median.
+
 The pairs and their truth depend on the dataset only, so they are computed once per dataset
 (`write_ground_truth`, rule `pair_truth`) and every run on it is scored on the same pairs.
 """
@@ -68,13 +75,28 @@ def sample_pairs(rng, traj_end: np.ndarray, num_sources: int, goals_per_source: 
     return src, np.concatenate([future, random], axis=1).reshape(-1)
 
 
+def cell_distances(from_cells, to_cells, adjacency) -> np.ndarray:
+    """Shortest path in steps from each of `from_cells` to the matching `to_cells`; inf if none."""
+    sources = np.unique(from_cells)
+    dist = shortest_path(adjacency, directed=True, unweighted=True, indices=sources)
+    row_of = {c: i for i, c in enumerate(sources)}
+    return dist[[row_of[c] for c in from_cells], to_cells]
+
+
 def hop_distances(src, goal, obs, next_obs, cell_size: float, dims: int) -> np.ndarray:
     """Shortest path in steps from cell(src row) to cell(goal row) over the transition graph; inf if none."""
     cell_of_row, _, adjacency = cell_graph(obs, next_obs, cell_size, dims)
-    sources = np.unique(cell_of_row[src])
-    dist = shortest_path(adjacency, directed=True, unweighted=True, indices=sources)
-    row_of = {c: i for i, c in enumerate(sources)}
-    return dist[[row_of[c] for c in cell_of_row[src]], cell_of_row[goal]]
+    return cell_distances(cell_of_row[src], cell_of_row[goal], adjacency)
+
+
+def step_distances(src, goal, traj_end, obs, next_obs, cell_size: float, dims: int, subgoal_steps: int) -> dict:
+    """The two steps a policy's advantage reads from each source row, and their distances to the goal row:
+    `next_hops` from s' (the row's next state), `subgoal` (the row min(t + k, last row of the trajectory),
+    HIQL's subgoal) and `subgoal_hops` from its state."""
+    cell_of_row, cell_of_next, adjacency = cell_graph(obs, next_obs, cell_size, dims)
+    subgoal = np.minimum(src + subgoal_steps, traj_end[src])
+    return {"next_hops": cell_distances(cell_of_next[src], cell_of_row[goal], adjacency), "subgoal": subgoal,
+            "subgoal_hops": cell_distances(cell_of_row[subgoal], cell_of_row[goal], adjacency)}
 
 
 def true_value(hops: np.ndarray, discount: float) -> np.ndarray:
@@ -106,10 +128,11 @@ def choose_cell_size(sizes, hops_by_size) -> tuple[int, pd.DataFrame]:
 
 
 def ground_truth(dataset: dict, discount: float, cell_size: float | None = None, dims: int | None = None,
-                 num_sources: int = 200, goals_per_source: int = 32, seed: int = 0):
+                 num_sources: int = 200, goals_per_source: int = 32, seed: int = 0, subgoal_steps: int = 25):
     """(pairs frame, info) for an OGBench-format `dataset` dict (load_dataset(..., compact_dataset=False)).
     Without `cell_size`, the size is chosen by `choose_cell_size` over CELL_FACTORS median step lengths and
-    info says the sweep and the truth's relative error."""
+    info says the sweep and the truth's relative error. Each pair also carries the distances from its
+    source's next state and subgoal `subgoal_steps` ahead (`step_distances`), for `advantage_signs`."""
     obs, next_obs = dataset["observations"], dataset["next_observations"]
     dims = dims or min(obs.shape[1], 2)
     traj_end = trajectory_ends(dataset["terminals"])
@@ -124,8 +147,10 @@ def ground_truth(dataset: dict, discount: float, cell_size: float | None = None,
         cell_size, hops = sizes[best], all_hops[best]
         info = {"truth_error": float(sweep.relative_change[best]), "sweep": sweep.to_dict("records")}
     info.update(cell_size=float(cell_size), median_step=median_step, dims=dims, discount=discount,
-                num_sources=num_sources, goals_per_source=goals_per_source, seed=seed)
-    return classify_pairs(src, goal, traj_end, hops, discount), info
+                num_sources=num_sources, goals_per_source=goals_per_source, seed=seed, subgoal_steps=subgoal_steps)
+    pairs = classify_pairs(src, goal, traj_end, hops, discount)
+    steps = step_distances(src, goal, traj_end, obs, next_obs, cell_size, dims, subgoal_steps)
+    return pairs.assign(**steps), info
 
 
 def ranking(pairs: pd.DataFrame, value: str) -> dict:
@@ -163,21 +188,68 @@ def summarise(pairs: pd.DataFrame, value_names, floor: float, floor_margin: floa
     return pd.DataFrame(rows)
 
 
+STEPS = {"transition": "next_hops", "subgoal": "subgoal_hops"}  # the step x of each advantage, by its distance
+GOAL_CLASSES = ("in_trajectory", "connected", "all")
+BANDS = ("near", "far", "all")
+
+
+def step_value(name: str, step: str) -> str:
+    """The per-pair column of value `name` at the step's state x: V(x, g)."""
+    return f"{name}@{step}"
+
+
+def advantage_signs(pairs: pd.DataFrame, value_names, tie_steps: float = 1.0) -> pd.DataFrame:
+    """Per value, step (`transition`: s -> s'; `subgoal`: s_t -> s_{t+k}), goal class (in-trajectory,
+    cross-trajectory connected, both) and band (goals nearer or farther than the median D(s, g) of the
+    sample's finite pairs, or all): the share of pairs whose advantage V(x, g) - V(s, g) has the sign of
+    D(s, g) - D(x, g). Pairs with an infinite distance or |D(s, g) - D(x, g)| < `tie_steps` are left out."""
+    hops = pairs.hops.to_numpy()
+    finite = np.isfinite(hops)
+    far_from = float(np.median(hops[finite])) if finite.any() else np.nan
+    bands = {"near": hops <= far_from, "far": hops > far_from, "all": np.ones(len(pairs), bool)}
+    classes = {"all": pairs.pair_class.isin(["in_trajectory", "connected"]).to_numpy(),
+               **{k: (pairs.pair_class == k).to_numpy() for k in GOAL_CLASSES[:2]}}
+    rows = []
+    for name in value_names:
+        for step, hops_col in STEPS.items():
+            step_hops = pairs[hops_col].to_numpy()
+            with np.errstate(invalid="ignore"):  # inf - inf: left out below
+                true_gain = hops - step_hops
+                valid = finite & np.isfinite(step_hops) & (np.abs(true_gain) >= tie_steps)
+            agree = np.sign(pairs[step_value(name, step)].to_numpy() - pairs[name].to_numpy()) == np.sign(true_gain)
+            for goal_class in GOAL_CLASSES:
+                for band in BANDS:
+                    keep = valid & classes[goal_class] & bands[band]
+                    rows.append({"value": name, "pair_class": "advantage_sign", "step": step, "goal_class": goal_class,
+                                 "band": band, "pairs": int(keep.sum()), "far_from_hops": far_from,
+                                 "sign_accuracy": float(agree[keep].mean()) if keep.any() else np.nan})
+    return pd.DataFrame(rows)
+
+
 def analyse(agent, params, dataset: dict, discount: float, truth: pd.DataFrame | None = None,
-            floor_margin: float = 5.0, **truth_kw):
+            floor_margin: float = 5.0, tie_steps: float = 1.0, **truth_kw):
     """(per-pair frame, summary frame) for `agent` with `params`: its values on the pairs of `truth` (from
-    `ground_truth`, computed here with `truth_kw` if not given)."""
+    `ground_truth`, computed here with `truth_kw` if not given), at each pair's source, next state and
+    subgoal; the summary holds `summarise`'s rows and `advantage_signs`'."""
     if truth is None:
         truth, info = ground_truth(dataset, discount, **truth_kw)
     else:
         info = {}
+    if missing := sorted({"next_hops", "subgoal", "subgoal_hops"} - set(truth.columns)):
+        raise ValueError(f"the ground truth has no {missing}: it was written before advantage signs; "
+                         f"write it again (rule pair_truth)")
     pairs = truth.copy()
     pairs["v_true"] = true_value(pairs.hops.to_numpy(), discount)  # the run's discount
-    obs = dataset["observations"]
-    values = agent.goal_values(params, jnp.asarray(obs[pairs.source.to_numpy()]), jnp.asarray(obs[pairs.goal.to_numpy()]))
-    for name, v in values.items():
-        pairs[name] = np.asarray(v)
-    summary = summarise(pairs, list(values), -1.0 / (1.0 - discount), floor_margin)
+    obs, goals = dataset["observations"], jnp.asarray(dataset["observations"][pairs.goal.to_numpy()])
+    states = {None: obs[pairs.source.to_numpy()], "transition": dataset["next_observations"][pairs.source.to_numpy()],
+              "subgoal": obs[pairs.subgoal.to_numpy()]}
+    names = []
+    for step, x in states.items():
+        for name, v in agent.goal_values(params, jnp.asarray(x), goals).items():
+            pairs[name if step is None else step_value(name, step)] = np.asarray(v)
+            names += [name] if step is None else []
+    summary = pd.concat([summarise(pairs, names, -1.0 / (1.0 - discount), floor_margin),
+                         advantage_signs(pairs, names, tie_steps)], ignore_index=True)
     summary.attrs.update(info)
     return pairs, summary
 
@@ -199,25 +271,28 @@ def read_ground_truth(path) -> tuple[pd.DataFrame, dict]:
     return pd.read_parquet(path), io.parquet_metadata(path).get("ground_truth", {})
 
 
-def analyse_run(run_dir, truth_path=None, out=None, floor_margin: float = 5.0, **truth_kw) -> pd.DataFrame:
+def analyse_run(run_dir, truth_path=None, out=None, floor_margin: float = 5.0, tie_steps: float = 1.0,
+                **truth_kw) -> pd.DataFrame:
     """The Section 3 summary of a finished run (run.json and params.msgpack in `run_dir`), on the pairs of
-    `truth_path` if given; written to `out` (.csv, pairs beside it as .pairs.parquet) if given."""
+    `truth_path` if given (else computed here with `truth_kw`); written to `out` (.csv, pairs beside it as
+    .pairs.parquet) if given."""
     from ogbench.utils import load_dataset
 
+    from cgcivl import config as C
     from cgcivl import io, sampling
     from cgcivl.agents import make_agent
     from cgcivl.train import load_params
 
     run_dir = Path(run_dir)
     run = json.loads((run_dir / "run.json").read_text())
-    hp, method = run["hyperparameters"], run["cell"]["method"]
+    hp, method = C.recorded_hyperparameters(run), run["cell"]["method"]
     dataset = load_dataset(run["dataset_path"], compact_dataset=False)
     agent = make_agent(method, hp, dataset["actions"].shape[1])
     if not hasattr(agent, "goal_values"):
         raise ValueError(f"{method} has no goal-conditioned value to analyse")
     params = load_params(agent, sampling.from_ogbench(dataset), run_dir)
     truth, info = read_ground_truth(truth_path) if truth_path else (None, {})
-    pairs, summary = analyse(agent, params, dataset, hp["discount"], truth, floor_margin, **truth_kw)
+    pairs, summary = analyse(agent, params, dataset, hp["discount"], truth, floor_margin, tie_steps, **truth_kw)
     summary.attrs.update(info)
     summary.insert(0, "run", "/".join(str(run["cell"][k]) for k in ("method", "dataset", "variant", "seed")))
     for key in ("cell_size", "truth_error"):
@@ -237,6 +312,8 @@ def main(argv=None) -> int:
                         help="a fixed cell size (default: chosen by the sweep, see the module docstring)")
     parser.add_argument("--sources", type=int, default=200)
     parser.add_argument("--goals-per-source", type=int, default=32)
+    parser.add_argument("--subgoal-steps", type=int, default=25, help="k of the subgoal advantages (HIQL's)")
+    parser.add_argument("--tie-steps", type=float, default=1.0, help="near-ties left out of the advantage signs")
     parser.add_argument("--out", help="write the summary here (.csv), the pairs beside it (.pairs.parquet)")
     args = parser.parse_args(argv)
     run_dir = Path(args.run)
@@ -244,8 +321,9 @@ def main(argv=None) -> int:
         print(f"error: {run_dir} has no run.json (not a finished run)", file=sys.stderr)
         return 2
     try:
-        summary = analyse_run(run_dir, args.truth, args.out, cell_size=args.cell_size, num_sources=args.sources,
-                              goals_per_source=args.goals_per_source)
+        summary = analyse_run(run_dir, args.truth, args.out, tie_steps=args.tie_steps, cell_size=args.cell_size,
+                              num_sources=args.sources, goals_per_source=args.goals_per_source,
+                              subgoal_steps=args.subgoal_steps)
     except ValueError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2

@@ -17,6 +17,7 @@ import numpy as np
 import pandas as pd
 
 from cgcivl import io
+from cgcivl.analysis.pairs import CLASSES
 
 POLICY_VALUE = "V_theta_v"
 
@@ -24,7 +25,7 @@ POLICY_VALUE = "V_theta_v"
 def run_scores(summary: pd.DataFrame) -> dict:
     """One run's numbers from its Section 3 summary (rows per value and pair class)."""
     out = {}
-    for value, g in summary[summary.pair_class != "ranking"].groupby("value"):
+    for value, g in summary[summary.pair_class.isin(CLASSES)].groupby("value"):
         by = g.set_index("pair_class")
         tag = "v" if value == POLICY_VALUE else "d"
         out[f"abs_err_in_{tag}"] = by.loc["in_trajectory", "abs_error_mean"]

@@ -15,6 +15,7 @@ import jax.numpy as jnp
 import numpy as np
 import pandas as pd
 
+from cgcivl import config as C
 from cgcivl import io
 
 
@@ -45,7 +46,7 @@ def value_map(run_dir, task_id: int, points_per_cell: int = 4) -> tuple[pd.DataF
 
     run_dir = Path(run_dir)
     run = json.loads((run_dir / "run.json").read_text())
-    cell, hp = run["cell"], run["hyperparameters"]
+    cell, hp = run["cell"], C.recorded_hyperparameters(run)
     if not cell["dataset"].startswith("pointmaze"):
         raise ValueError(f"{run_dir}: value maps need a point maze (observation = xy), not {cell['dataset']}")
     dataset = load_dataset(run["dataset_path"], compact_dataset=False)

@@ -1,7 +1,8 @@
 """Section 3's value analysis of several runs as one table: `section3.csv` (every row of each run's
-summary, `cgcivl.analysis.pairs.summarise`) and `section3.md` (per run, value and pair class: the mean
-value against the truth, the mean error and |error|, and the share below the discount floor; then how
-well each value ranks connected goals above unconnected ones)."""
+summary, `cgcivl.analysis.pairs.analyse`) and `section3.md` (per run, value and pair class: the mean
+value against the truth, the mean error and |error|, and the share below the discount floor; how well
+each value ranks connected goals above unconnected ones; and the share of advantages with the true sign,
+per step the policies read)."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -26,16 +27,41 @@ def _markdown(frame: pd.DataFrame, columns: dict) -> str:
 SECTION3_NOTE = ("Values of each run at its last step on the dataset's Section 3 pairs (V*: the truth from the "
                  "pairs' shortest paths; error = V - V*; below floor: the share more than the analysis's margin "
                  "below -1/(1-gamma)).")
+ADVANTAGE_NOTE = ("Advantage signs: the share of pairs (s, g) whose advantage V(x, g) - V(s, g) has the sign of "
+                  "D(s, g) - D(x, g) (D: the truth's shortest path; near-ties and unreachable goals left out), for "
+                  "x the next state (transition) or the subgoal k steps on (subgoal); in-trajectory and "
+                  "cross-trajectory connected goals, and all goals nearer or farther than the median distance "
+                  "(far from). pairs: those of 'all'.")
+SIGN_COLUMNS = {("in_trajectory", "all"): "in-trajectory", ("connected", "all"): "cross-trajectory",
+                ("connected", "far"): "cross-trajectory far", ("all", "near"): "near", ("all", "far"): "far",
+                ("all", "all"): "all"}
 RANKING_NOTE = ("Ranking: per source, are all unconnected goals valued below all connected ones, and the share of "
                 "(connected, unconnected) goal pairs ordered correctly.")
 
 
+def advantage_table(frame: pd.DataFrame) -> pd.DataFrame:
+    """The advantage-sign rows of `frame` as one row per run, value and step, a column per SIGN_COLUMNS."""
+    signs = frame[frame.pair_class == "advantage_sign"]
+    wide = signs.pivot_table(index=["run", "value", "step"], columns=["goal_class", "band"], values="sign_accuracy",
+                             sort=False)
+    out = pd.DataFrame({label: wide[key] for key, label in SIGN_COLUMNS.items() if key in wide})
+    keys = signs.drop_duplicates(["run", "value", "step"]).set_index(["run", "value", "step"])
+    out["far from"] = keys.far_from_hops
+    out["pairs"] = keys.join(signs.query("goal_class == 'all' and band == 'all'")
+                             .set_index(["run", "value", "step"]).pairs.rename("n")).n.astype(int)
+    return out.reset_index()
+
+
 def tables_md(frame: pd.DataFrame) -> str:
-    """The per-class table, then the ranking table, of the runs' summaries in `frame`."""
-    classes = frame[frame.pair_class != "ranking"].rename(columns={"pair_class": "class"})
+    """The per-class table, the ranking table and (where the summaries have them) the advantage signs."""
+    classes = frame[~frame.pair_class.isin(["ranking", "advantage_sign"])].rename(columns={"pair_class": "class"})
     ranks = frame[frame.pair_class == "ranking"]
-    return (f"{SECTION3_NOTE}\n\n" + _markdown(classes, {"class": "class", **CLASS_COLUMNS})
-            + f"\n\n{RANKING_NOTE}\n\n" + _markdown(ranks, RANK_COLUMNS))
+    out = (f"{SECTION3_NOTE}\n\n" + _markdown(classes, {"class": "class", **CLASS_COLUMNS})
+           + f"\n\n{RANKING_NOTE}\n\n" + _markdown(ranks, RANK_COLUMNS))
+    if (frame.pair_class == "advantage_sign").any():
+        signs = advantage_table(frame)
+        out += f"\n\n{ADVANTAGE_NOTE}\n\n" + _markdown(signs, {c: c for c in signs.columns[2:]})
+    return out
 
 
 def write_section3_report(summary_paths, out_prefix, title: str) -> pd.DataFrame:

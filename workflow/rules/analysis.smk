@@ -13,6 +13,8 @@ rule pair_truth:
         sources=ANALYSIS.get("sources", 200),
         goals_per_source=ANALYSIS.get("goals_per_source", 32),
         seed=ANALYSIS.get("seed", 0),
+        # the high level's subgoal, k steps ahead: HIQL's k on this dataset (the paper's, Section 4.3.2)
+        subgoal_steps=lambda w: C.resolve(config, C.Cell("hiql", w.dataset, "default", 0))["subgoal_steps"],
     threads: 1
     resources:
         mem_mb=6000,
@@ -32,6 +34,7 @@ rule value_analysis:
         f"{RESULTS}/analysis/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/section3.csv",
     params:
         floor_margin=ANALYSIS.get("floor_margin", 5.0),
+        tie_steps=ANALYSIS.get("tie_steps", 1.0),
     threads: 1
     resources:
         mem_mb=4000,

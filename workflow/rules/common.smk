@@ -65,7 +65,7 @@ def run_evals(cell):
 
 def rows_stand(cell):
     rows, evals = Path(f"{FIGS}/{cell.run_dir}.csv"), run_evals(cell)
-    return _rows_stand(rows, _mtime(rows), evals, _mtime(evals), C.digest(C.resolve(config, cell)))
+    return _rows_stand(rows, _mtime(rows), evals, _mtime(evals), C.config_hash(C.resolve(config, cell)))
 
 
 def stale_records(cells):

@@ -316,6 +316,13 @@ properties:
         type: number
         minimum: 0
         default: 5.0
+      tie_steps:
+        description: >
+          advantage signs leave out a pair (s, g) and step x whose true distances D(s, g) and D(x, g) differ
+          by less than this many steps (a near-tie, inside the truth's resolution)
+        type: number
+        minimum: 0
+        default: 1.0
       report_seeds:
         description: >
           seeds whose Table 1 runs rule section3_report gathers into paper_figs/<name>/section3.{csv,md}
