@@ -40,5 +40,8 @@ analysis:                   # Section 3 pairs: 200 sources x 32 goals per datase
   seed: 0
   floor_margin: 5.0
   tie_steps: 1.0
+exact:                      # the exact small problem (rule exact_problem): every reading, 3 seeds
+  steps: 6000
+  seeds: [0, 1, 2]
 report:
   run_rows: true            # each finished run's rows, run.json and value analysis committed under paper_figs/mechanism/

@@ -172,3 +172,36 @@ def test_section3_report_gathers_every_run_and_renders_each_class(tmp_path):
     assert (tmp_path / "out" / "section3.csv").exists()
     with pytest.raises(ValueError, match="no runs"):
         write_section3_report([], tmp_path / "none", "t")
+
+
+def test_ablation_report_reads_the_policy_value_and_puts_success_beside(tmp_path):
+    """Two seeds of two variants: per run the policy value's errors and signs (CGCIVL: V_theta_v, not
+    V_theta_d) and the run's final success from its rows; per variant their mean and spread."""
+    from cgcivl.report.ablation import write_ablation
+
+    pairs = pd.DataFrame({"source": [0, 0, 1], "pair_class": ["in_trajectory", "connected", "connected"],
+                          "v_true": [-1.0, -5.0, -3.0], "hops": [1.0, 5.0, 3.0], "next_hops": [0.0, 4.0, 4.0],
+                          "subgoal_hops": [0.0, 3.0, 1.0]})
+    analyses, runs = [], []
+    for variant, offset in (("default", -1.0), ("noqd", -3.0)):
+        for seed, success in ((3, (20.0, 40.0)), (4, (30.0, 50.0))):
+            frame = pairs.assign(V_theta_v=pairs.v_true + offset, V_theta_d=pairs.v_true + 10,
+                                 **{f"{v}@{s}": -pairs[h] for v in ("V_theta_v", "V_theta_d")
+                                    for s, h in (("transition", "next_hops"), ("subgoal", "subgoal_hops"))})
+            values = ["V_theta_v", "V_theta_d"]
+            summary = pd.concat([summarise(frame, values, floor=-100.0), advantage_signs(frame, values)])
+            summary.insert(0, "run", f"cgcivl/d/{variant}/{seed}")
+            analyses.append(tmp_path / f"{variant}{seed}.csv")
+            summary.to_csv(analyses[-1], index=False)
+            runs.append(tmp_path / f"{variant}{seed}.rows.csv")
+            pd.DataFrame({"method": "cgcivl", "dataset": "d", "variant": variant, "seed": seed, "step": [10, 20],
+                          "success_at_step": success, "success": np.mean(success)}).to_csv(runs[-1], index=False)
+    out = write_ablation(analyses, runs[::-1], 2, tmp_path / "ablation", "t", "about", {"noqd": "no theta_d"})
+    row = out.set_index(["variant", "seed"]).loc[("noqd", 4)]
+    assert row.value == "V_theta_v" and row["error cross"] == pytest.approx(-3.0) and row.success == pytest.approx(40.0)
+    # transition advantages of V = V* - 3 = (-4, -8, -6) -> (0, -4, -4): +4, +4, +2 against true gains +1, +1,
+    # -1: the last (cross) pair wrong
+    assert row["signs transition, all"] == pytest.approx(2 / 3)
+    md = (tmp_path / "ablation.md").read_text()
+    assert "| cgcivl | noqd | no theta_d | 2 | 3.0 ± 0.0 | 3.0 ± 0.0 | -3.0 ± 0.0 |" in md
+    assert md.count("| 35.0 ± 7.1 |") == 2  # each variant: its seeds' successes 30 and 40

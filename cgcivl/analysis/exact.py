@@ -1,7 +1,7 @@
 """An exact small problem for CGCIVL's mechanism (Section 4): what expectile TD gets wrong on it, and what
 the quasimetric, the penalty and the alignment each change.
 
-    python -m cgcivl.analysis.exact [--steps 6000] [--out table.csv]
+    python -m cgcivl.analysis.exact --out exact_problem.csv [--steps 6000] [--seeds 0 1 2] [--variants ...]
 
 The dataset, 20 states observed as one-hot vectors, discount 0.9 (floor -1 / (1 - gamma) = -10):
   trajectory A  0 -> 1 -> 2 -> 3 -> 4 -> 5 -> 6 -> 7, then 7 -> 7 (a sink: the end of A stays put)
@@ -31,6 +31,7 @@ from __future__ import annotations
 import argparse
 import functools
 import sys
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -201,53 +202,139 @@ def train_values(method: str, hp: dict, steps: int, seed: int = 0, copies: int =
     return pairs
 
 
-# The readings measured, each CGCIVL with overrides: the ablations of the issue's four parts and the
-# formulations beside them. `eta` strong enough that the penalty moves the island (see `claims`).
+# The readings measured, each CGCIVL with overrides: the 2 x 2 of the quasimetric and the penalty (at the
+# paper's eta and at one strong enough to move the island), and the other readings of Eqs. 12-13.
 STRONG_ETA = 0.5
 VARIANTS = {
     "td_alone": {"quasimetric_distillation": False, "eta": 0.0},
     "penalty_on_v": {"quasimetric_distillation": False},
-    "penalty_on_v_strong_eta": {"quasimetric_distillation": False, "eta": STRONG_ETA},
     "quasimetric_no_penalty": {"eta": 0.0},
     "cgcivl": {},
+    "penalty_on_v_strong_eta": {"quasimetric_distillation": False, "eta": STRONG_ETA},
     "cgcivl_strong_eta": {"eta": STRONG_ETA},
     "constrained": {"distill_form": "constrained", "eta": STRONG_ETA},
-    "constrained_alpha_d1": {"distill_form": "constrained", "eta": STRONG_ETA, "distill_alpha": 1.0},
     "split": {"split_by_trajectory": True},
     "split_strong_eta": {"split_by_trajectory": True, "eta": STRONG_ETA},
     "split_constrained": {"split_by_trajectory": True, "distill_form": "constrained", "eta": STRONG_ETA},
 }
+# Without theta_d and with the same penalty: what Prop. 4.4's lift is measured against.
+SAME_PENALTY_WITHOUT_QD = {"cgcivl": "penalty_on_v", "quasimetric_no_penalty": "td_alone",
+                           "cgcivl_strong_eta": "penalty_on_v_strong_eta", "constrained": "penalty_on_v_strong_eta",
+                           "split": "penalty_on_v", "split_strong_eta": "penalty_on_v_strong_eta",
+                           "split_constrained": "penalty_on_v_strong_eta"}
+# The claims' tolerances, in value units (one step costs 1; the floor is -10).
+TOLERANCE = {"in_trajectory_loss": 0.5, "island_share": 0.5, "lift": 0.25, "alignment": 0.5, "below_floor": 0.5}
 
 
-def measure(variants: dict = VARIANTS, steps: int = 6000, seed: int = 0) -> pd.DataFrame:
-    """Per variant, value and pair class: the mean error on the problem after `steps` updates."""
+def measure(variants: dict = VARIANTS, steps: int = 6000, seeds=(0,)) -> pd.DataFrame:
+    """Per variant, seed, value and pair class: the mean error on the problem after `steps` updates, and
+    each value's minimum over all pairs (pair_class `min_value`)."""
     frames = []
-    for name, overrides in variants.items():
-        pairs = train_values("cgcivl", problem_hp("cgcivl", **overrides), steps, seed)
-        values = [v for v in ("V_theta_v", "V_theta_d") if v in pairs]
-        frames.append(class_errors(pairs, values).assign(variant=name))
-    return pd.concat(frames, ignore_index=True)[["variant", "value", "pair_class", "error_mean"]]
+    for seed in seeds:
+        for name, overrides in variants.items():
+            pairs = train_values("cgcivl", problem_hp("cgcivl", **overrides), steps, seed)
+            values = [v for v in ("V_theta_v", "V_theta_d") if v in pairs]
+            minima = pd.DataFrame({"value": values, "pair_class": "min_value",
+                                   "error_mean": [float(pairs[v].min()) for v in values]})
+            frames.append(pd.concat([class_errors(pairs, values), minima]).assign(variant=name, seed=seed))
+    return pd.concat(frames, ignore_index=True)[["variant", "seed", "value", "pair_class", "error_mean"]]
+
+
+def claims(table: pd.DataFrame) -> pd.DataFrame:
+    """Each claim of Section 4 checked on every variant with theta_d in `table` (seed means of `measure`):
+    the claim, the numbers it compares, and whether it holds within TOLERANCE.
+      in_trajectory (Prop. 4.2)  V_v's in-trajectory error no more than in_trajectory_loss below TD alone's;
+      island (Props. 4.2, 4.3)   V_v's island error at most island_share of TD alone's;
+      lift (Prop. 4.4)           V_d's cross error at least `lift` above V_v's with the same penalty and no
+                                 theta_d (SAME_PENALTY_WITHOUT_QD);
+      alignment (Eq. 13)         mean |V_v - V_d| at most `alignment` on every class;
+      floor                      no value more than below_floor under the floor."""
+    mean = table.groupby(["variant", "value", "pair_class"]).error_mean.mean()
+    td = lambda k: mean["td_alone", "V_theta_v", k]  # noqa: E731
+    rows = []
+    for variant, baseline in SAME_PENALTY_WITHOUT_QD.items():
+        if variant not in mean.index.get_level_values(0) or baseline not in mean.index.get_level_values(0):
+            continue
+        m = lambda value, k: mean[variant, value, k]  # noqa: E731
+        checks = {
+            "in_trajectory": (m("V_theta_v", "in_trajectory"), td("in_trajectory") - TOLERANCE["in_trajectory_loss"], ">="),
+            "island": (m("V_theta_v", "island"), TOLERANCE["island_share"] * td("island"), "<="),
+            "lift": (m("V_theta_d", "cross"), mean[baseline, "V_theta_v", "cross"] + TOLERANCE["lift"], ">="),
+            "alignment": (max(m("|V_v - V_d|", k) for k in CLASSES), TOLERANCE["alignment"], "<="),
+            "floor": (min(m(v, "min_value") for v in ("V_theta_v", "V_theta_d")), FLOOR - TOLERANCE["below_floor"], ">="),
+        }
+        for claim, (measured, bound, op) in checks.items():
+            holds = measured >= bound if op == ">=" else measured <= bound
+            rows.append({"variant": variant, "claim": claim, "measured": measured, "bound": f"{op} {bound:.3g}",
+                         "holds": bool(holds)})
+    return pd.DataFrame(rows)
+
+
+def render_markdown(table: pd.DataFrame, exact_td: pd.DataFrame, steps: int) -> str:
+    """The problem's tables: mean error per variant, value and class (seeds' mean and spread), the exact TD
+    fixed point above them, then the claims."""
+    seeds = sorted(table.seed.unique())
+    stats = table.groupby(["variant", "value", "pair_class"], sort=False).error_mean.agg(["mean", "std"])
+    fmt = lambda m, s: f"{m:+.2f}" + (f" ± {s:.2f}" if len(seeds) > 1 else "")  # noqa: E731
+    rows = [["td_fixed_point (exact)", "V", *(f"{exact_td.set_index('pair_class').error_mean[k]:+.2f}" for k in CLASSES)]]
+    for (variant, value), g in stats.groupby(level=[0, 1], sort=False):
+        g = g.droplevel([0, 1])
+        rows.append([variant, value, *(fmt(g.loc[k, "mean"], g.loc[k, "std"]) for k in CLASSES)])
+    from cgcivl import io
+
+    verdict = claims(table)
+    wide = verdict.pivot(index="variant", columns="claim", values="holds").reindex(
+        [v for v in SAME_PENALTY_WITHOUT_QD if v in set(verdict.variant)])
+    lines = [f"# CGCIVL's mechanism on the exact problem (cgcivl.analysis.exact)", "",
+             f"Mean error V - V* per pair class ({steps} updates, seeds {', '.join(map(str, seeds))}: mean ± std over "
+             f"seeds; for |V_v - V_d| the mean gap). The first row is expectile TD's exact fixed point under the "
+             f"same goal sampling. Variants (overrides of CGCIVL's defaults): "
+             + "; ".join(f"{k}: {v or 'none'}" for k, v in VARIANTS.items() if k in set(table.variant)) + ".", ""]
+    lines += io.markdown_table(["variant", "value", *CLASSES], rows)
+    lines += ["", "Claims (cgcivl.analysis.exact.claims; tolerances " + ", ".join(f"{k} {v:g}" for k, v in TOLERANCE.items())
+              + "): yes where the claim holds.", ""]
+    lines += io.markdown_table(["variant", *wide.columns], [[v, *("yes" if x else "no" for x in r)] for v, r in wide.iterrows()])
+    lines += ["", "Measured against the bounds:", ""]
+    lines += io.markdown_table(["variant", "claim", "measured", "bound", "holds"],
+                               [[r.variant, r.claim, f"{r.measured:.3g}", r.bound, "yes" if r.holds else "no"]
+                                for r in verdict.itertuples()])
+    return "\n".join(lines) + "\n"
+
+
+def exact_td_errors() -> pd.DataFrame:
+    """`class_errors` of expectile TD's exact fixed point under CGCIVL's goal sampling on the problem."""
+    hp = problem_hp("cgcivl")
+    exact = td_fixed_point(hp["value_p_curgoal"], hp["value_p_trajgoal"], hp["value_p_randomgoal"], hp["expectile"])
+    pairs = truth()
+    pairs["V"] = exact[pairs.source, pairs.goal]
+    return class_errors(pairs, ["V"])
+
+
+def write_tables(out_csv, out_md, steps: int = 6000, seeds=(0, 1, 2), variants: dict = VARIANTS) -> pd.DataFrame:
+    """Measure every variant and write the tidy table (CSV) and its rendering with the claims (markdown)."""
+    from cgcivl import io
+
+    table = measure(variants, steps, seeds)
+    with io.atomic_path(out_csv) as tmp:
+        table.to_csv(tmp, index=False)
+    with io.atomic_path(out_md) as tmp:
+        Path(tmp).write_text(render_markdown(table, exact_td_errors(), steps))
+    return table
 
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument("--steps", type=int, default=6000)
-    parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--out", help="write the table here (.csv)")
+    parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
+    parser.add_argument("--variants", nargs="+", default=list(VARIANTS), help=f"of {list(VARIANTS)}")
+    parser.add_argument("--out", required=True, help="the tidy table (.csv); its rendering beside it (.md)")
     args = parser.parse_args(argv)
-    hp = problem_hp("cgcivl")
-    exact = td_fixed_point(hp["value_p_curgoal"], hp["value_p_trajgoal"], hp["value_p_randomgoal"], hp["expectile"])
-    pairs = truth()
-    pairs["V_td_exact"] = exact[pairs.source, pairs.goal]
-    table = pd.concat([class_errors(pairs, ["V_td_exact"]).assign(variant="td_fixed_point"),
-                       measure(steps=args.steps, seed=args.seed)], ignore_index=True)
-    wide = table.pivot_table(index=["variant", "value"], columns="pair_class", values="error_mean", sort=False)
-    print(wide[list(CLASSES)].to_string(float_format=lambda x: f"{x:+.2f}"))
-    if args.out:
-        from cgcivl import io
-
-        with io.atomic_path(args.out) as tmp:
-            table.to_csv(tmp, index=False)
+    if unknown := sorted(set(args.variants) - set(VARIANTS)):
+        print(f"error: variants {unknown}: allowed {list(VARIANTS)}", file=sys.stderr)
+        return 2
+    out = Path(args.out)
+    write_tables(out, out.with_suffix(".md"), args.steps, args.seeds, {k: VARIANTS[k] for k in args.variants})
+    print(out.with_suffix(".md").read_text())
     return 0
 
 

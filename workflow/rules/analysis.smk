@@ -106,3 +106,52 @@ rule section3_report:
         gpu=0,
     script:
         "../scripts/section3.py"
+
+
+rule exact_problem:
+    # CGCIVL's mechanism on the exact small problem (cgcivl.analysis.exact): every reading's value errors per
+    # pair class, over the config's `exact` seeds, and the claims of Section 4 checked on them.
+    output:
+        csv=f"{FIGS}/exact_problem.csv",
+        md=f"{FIGS}/exact_problem.md",
+    params:
+        steps=config.get("exact", {}).get("steps", 6000),
+        seeds=config.get("exact", {}).get("seeds", [0, 1, 2]),
+    threads: 1
+    resources:
+        mem_mb=3000,
+        runtime=120,
+        gpu=0,
+    script:
+        "../scripts/exact_problem.py"
+
+
+rule ablation:
+    # Every cell of the config: Section 3 of the policy's value (errors, advantage signs) with each run's
+    # success beside, mean over seeds per variant (cgcivl.report.ablation).
+    input:
+        analyses=[analysis_record(cell) for cell in CELLS],
+        runs=[run_record(cell) for cell in CELLS],
+    output:
+        csv=f"{FIGS}/ablation.csv",
+        md=f"{FIGS}/ablation.md",
+    params:
+        final_evals=config["eval"]["final_evals"],
+        title=f"Ablation: what each part contributes ({NAME})",
+        about=C.describe(config, CELLS),
+        descriptions={v: ", ".join(f"{k}={x}" for k, x in C.parse_variant(v, config)[1].items()) or "as configured"
+                      for v in config["variants"]},
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
+        gpu=0,
+    script:
+        "../scripts/ablation.py"
+
+
+rule mechanism:
+    # CGCIVL's mechanism measured: the exact problem and the ablation of the config (config/mechanism.yaml).
+    input:
+        rules.exact_problem.output,
+        rules.ablation.output,

@@ -338,6 +338,19 @@ properties:
         uniqueItems: true
         items: {type: string, minLength: 1}
         default: []
+  exact:
+    description: "the exact small problem of CGCIVL's mechanism (rule exact_problem, cgcivl.analysis.exact)"
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      steps: {type: integer, minimum: 1, default: 6000}
+      seeds:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 0}
+        default: [0, 1, 2]
   selection:
     description: >
       the criterion of rule selection (cgcivl.analysis.selection): candidates pass when at most
