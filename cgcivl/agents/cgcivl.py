@@ -15,16 +15,15 @@ Two value networks (Section 4.3.1, quasimetric distillation):
              'constrained'  a constraint, not a regression: minimise the penalty subject to
                             E_{g ~ p_m^alpha_d}[relu(V_v(s, g) - V_d(s, g))^2] <= distill_eps, held by a
                             Lagrange multiplier lambda = exp(log_lambda) that ascends while the constraint
-                            is violated (QRL's dual, `common.dual_loss`). V_d is then the most conservative
-                            quasimetric value that stays at or above V_v where V_v is trusted (Prop. 4.2):
-                            the penalty sets its level on unconnected pairs (Prop. 4.3), the triangle
-                            inequality its floor on connected ones (Prop. 4.4), and V_d is never pulled
-                            down by V_v (only the penalty moves it down).
+                            is violated (QRL's dual, `common.dual_loss`). What it aims at: the most
+                            conservative quasimetric value at or above V_v on those pairs, the penalty
+                            setting its level on unconnected pairs (Prop. 4.3), the triangle inequality
+                            its floor on connected ones (Prop. 4.4); V_d is never pulled down by V_v.
            `split_by_trajectory` (a reading of which pairs each term is for): the distillation (or its
            constraint) on the in-trajectory distillation pairs only, the pairs Prop. 4.2 says TD estimates
            well, and Eq. (13)'s alignment on the cross-trajectory random pairs only, the pairs the
-           quasimetric and the penalty are there to correct; V_v on in-trajectory pairs is then trained by
-           TD alone, so V_d's anchor never moves with V_d.
+           quasimetric and the penalty are there to correct. V_v's in-trajectory pairs get no alignment
+           term, so V_d's anchor moves with V_d only through the shared weights and TD's bootstrapping.
            f is `dist_value`: 'neg_distance' f(d) = -d (the paper's V = -d, Eq. 7), or 'discounted'
            f(d) = -(1 - gamma^d) / (1 - gamma), d a distance in steps: bounded below by the discount floor
            -1 / (1 - gamma) like every discounted value, and still a quasimetric value (f is concave,
