@@ -495,22 +495,31 @@ def expert_hp(cfg: dict, kind: str) -> dict:
     return hp
 
 
-# Hyperparameters added after results were recorded, each with the value that reproduces those results: at
-# that value a key is left out of the config hash, so the records made before it existed still stand for
-# their runs; at any other value it enters the hash like every other key.
+# Hyperparameters added after results were recorded, each with the value that reproduces those results. At
+# that value a key is left out of the config hash and of the train rule's params (`as_recorded`), so the
+# records and runs made before it existed still stand for their cells; at any other value it enters both
+# like every other key.
 ADDED_KEYS = {"distill_form": "regression", "distill_eps": 0.1, "split_by_trajectory": False}
 
 
+def as_recorded(hp: dict) -> dict:
+    """`hp` without the ADDED_KEYS that are at their recorded values."""
+    return {k: v for k, v in hp.items() if k not in ADDED_KEYS or ADDED_KEYS[k] != v}
+
+
+def with_added_keys(hp: dict) -> dict:
+    """`hp` (a run record's, or `as_recorded`'s) with every ADDED_KEY it lacks at its recorded value."""
+    return {**ADDED_KEYS, **hp}
+
+
 def config_hash(hp: dict) -> str:
-    """The config hash recorded with a run's results: `digest` of its hyperparameters, ADDED_KEYS at their
-    recorded values left out."""
-    return digest({k: v for k, v in hp.items() if k not in ADDED_KEYS or ADDED_KEYS[k] != v})
+    """The config hash recorded with a run's results: `digest` of its hyperparameters `as_recorded`."""
+    return digest(as_recorded(hp))
 
 
 def recorded_hyperparameters(run: dict) -> dict:
-    """A run record's hyperparameters (run.json), with the ADDED_KEYS it was recorded before at the values
-    that reproduce it."""
-    return {**ADDED_KEYS, **run["hyperparameters"]}
+    """A run record's hyperparameters (run.json), `with_added_keys`."""
+    return with_added_keys(run["hyperparameters"])
 
 
 def digest(obj) -> str:

@@ -23,7 +23,7 @@ from cgcivl import io, sampling
 from cgcivl.data import format as fmt
 from cgcivl.results import EVAL_COLUMNS, final_success
 from cgcivl.agents import batch_spec, make_agent
-from cgcivl.config import Cell
+from cgcivl.config import Cell, with_added_keys
 from cgcivl.evaluate import Evaluator
 
 
@@ -74,12 +74,12 @@ def load_checkpoint(path, template_state, fingerprint: str):
 def run_fingerprint(cell: Cell, hp: dict, dataset_path) -> str:
     """What a checkpoint must have been written for: the cell, its hyperparameters and the dataset bytes
     (the sha256 its sidecar recorded, else the file's size)."""
-    from cgcivl.config import digest
+    from cgcivl.config import as_recorded, digest
 
     sidecar = Path(str(dataset_path) + ".json")
     data_id = (json.loads(sidecar.read_text())["files"].get(Path(dataset_path).name, {}).get("sha256")
                if sidecar.exists() else None) or Path(dataset_path).stat().st_size
-    return digest({"cell": cell.__dict__, "hp": hp, "data": data_id})
+    return digest({"cell": cell.__dict__, "hp": as_recorded(hp), "data": data_id})
 
 
 def all_finite(tree) -> jax.Array:
@@ -163,6 +163,7 @@ def train_cells(cells: list[Cell], hp: dict, dataset_path, out_dirs, config_hash
     bit (README)."""
     if len({(c.method, c.dataset, c.variant) for c in cells}) != 1:
         raise ValueError(f"train_cells: cells must differ only in seed, got {cells}")
+    hp = with_added_keys(hp)  # the train rule passes them `as_recorded`
     announce_platform()
     made_by = io.provenance()  # the commit of the code imported now, whatever the checkout holds at the end
     vmapped = len(cells) > 1

@@ -1,5 +1,6 @@
 # One training job per cell: method x dataset x variant x seed. The cell's resolved hyperparameters are
-# the rule's params, so changing one hyperparameter re-runs exactly the cells it reaches. With
+# the rule's params (`C.as_recorded`: a key added later counts from when it leaves its recorded value), so
+# changing one hyperparameter re-runs exactly the cells it reaches. With
 # `run.vmap_seeds: true`, one job trains all of a cell's seeds in one process (vmapped), writing each
 # seed's files where a job of its own would.
 
@@ -12,7 +13,7 @@ if VMAP_SEEDS:
         output:
             **run_outputs(SEEDS),
         params:
-            hp=lambda w: C.resolve(config, C.Cell(w.method, w.dataset, w.variant, SEEDS[0])),
+            hp=lambda w: C.as_recorded(C.resolve(config, C.Cell(w.method, w.dataset, w.variant, SEEDS[0]))),
             seeds=SEEDS,
             progress=config["run"]["progress"],
         threads: config["run"]["train_threads"]
@@ -34,7 +35,7 @@ else:
             run=f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/run.json",
             params=f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/params.msgpack",
         params:
-            hp=lambda w: C.resolve(config, cell_of(w)),
+            hp=lambda w: C.as_recorded(C.resolve(config, cell_of(w))),
             seeds=lambda w: [int(w.seed)],
             progress=config["run"]["progress"],
         threads: config["run"]["train_threads"]

@@ -25,6 +25,6 @@ cells = [C.Cell(w.method, w.dataset, w.variant, int(s)) for s in snakemake.param
 evals = snakemake.output.eval
 out_dirs = [Path(p).parent for p in ([evals] if isinstance(evals, str) else evals)]
 hp = dict(snakemake.params.hp)
-train_cells(cells, hp, snakemake.input.dataset, out_dirs, config_hash=C.config_hash(hp),
+train_cells(cells, hp, snakemake.input.dataset, out_dirs, config_hash=C.digest(hp),
             show_progress=snakemake.params.progress,
             checkpoint_interval=snakemake.config["run"].get("checkpoint_interval"))
