@@ -39,7 +39,6 @@ import pandas as pd
 GAMMA = 0.9
 FLOOR = -1.0 / (1.0 - GAMMA)
 NUM_STATES = 20
-JUNCTION = 3
 TRAJECTORIES = {"A": [0, 1, 2, 3, 4, 5, 6, 7, 7, 7], "B": [8, 9, 3, 10, 11, 12, 13, 13, 13],
                 "island": [14, 15, 16, 17, 18, 19]}
 CLASSES = ("in_trajectory", "cross", "island", "unconnected")
