@@ -144,12 +144,30 @@ def git_commit() -> str:
     return commit + ("-dirty" if dirty else "")
 
 
+# Vector extensions XLA's CPU code generation targets when the host has them: runs of the same code, config
+# and seed on hosts that differ here need not agree bit for bit (REPRODUCTION.md).
+VECTOR_FLAGS = ("sse4_2", "avx", "avx2", "fma", "avx512f", "avx512bw", "avx512_bf16", "amx_tile", "asimd", "sve")
+
+
+def cpu_description() -> dict:
+    """The host CPU's model name and which of VECTOR_FLAGS it has (from /proc/cpuinfo; empty where absent)."""
+    try:
+        info = Path("/proc/cpuinfo").read_text()
+    except OSError:
+        return {}
+    fields = dict(line.split(":", 1) for line in info.splitlines() if ":" in line)
+    fields = {k.strip(): v.strip() for k, v in fields.items()}
+    flags = set((fields.get("flags") or fields.get("Features") or "").split())
+    return {"cpu_model": fields.get("model name", ""), "vector_flags": [f for f in VECTOR_FLAGS if f in flags]}
+
+
 def provenance() -> dict:
     """What every result records beside its config and seed."""
     return {
         "git_commit": git_commit(),
         "versions": package_versions(),
-        "machine": {"platform": platform.platform(), "processor": platform.machine(), "cpus": os.cpu_count()},
+        "machine": {"platform": platform.platform(), "processor": platform.machine(), "cpus": os.cpu_count(),
+                    **cpu_description()},
     }
 
 

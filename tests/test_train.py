@@ -32,6 +32,20 @@ def test_finished_run_leaves_no_checkpoint(uninterrupted):
     assert json.loads((uninterrupted / "run.json").read_text())["resumed_from_step"] is None
 
 
+def test_a_run_records_the_cpu_it_ran_on(uninterrupted, monkeypatch, tmp_path):
+    """The machine record names the CPU and its vector extensions: the same code, config and seed need not
+    agree bit for bit on hosts whose extensions differ."""
+    from cgcivl import io
+
+    machine = json.loads((uninterrupted / "run.json").read_text())["machine"]
+    assert set(machine["vector_flags"]) <= set(io.VECTOR_FLAGS) and "cpu_model" in machine
+    fake = tmp_path / "cpuinfo"
+    fake.write_text("processor\t: 0\nmodel name\t: Some CPU\nflags\t\t: fpu sse4_2 avx avx2 fma\n")
+    real_path = io.Path
+    monkeypatch.setattr(io, "Path", lambda p: real_path(fake) if p == "/proc/cpuinfo" else real_path(p))
+    assert io.cpu_description() == {"cpu_model": "Some CPU", "vector_flags": ["sse4_2", "avx", "avx2", "fma"]}
+
+
 def test_a_run_records_the_commit_it_started_from(tiny_pointmaze, tmp_path, monkeypatch):
     """A long run can outlast a commit to its checkout: its records name the code it imported, at its start."""
     from cgcivl import io
