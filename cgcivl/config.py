@@ -495,7 +495,8 @@ def expert_hp(cfg: dict, kind: str) -> dict:
     return hp
 
 
-# Hyperparameters added after results were recorded, each with the value that reproduces those results. At
+# Hyperparameters added after results were recorded, each with the value that reproduces those results (the
+# value the records were made at, not necessarily today's default in config/agents.yaml). At
 # that value a key is left out of the config hash and of the train rule's params (`as_recorded`), so the
 # records and runs made before it existed still stand for their cells; at any other value it enters both
 # like every other key.
@@ -507,9 +508,10 @@ def as_recorded(hp: dict) -> dict:
     return {k: v for k, v in hp.items() if k not in ADDED_KEYS or ADDED_KEYS[k] != v}
 
 
-def with_added_keys(hp: dict) -> dict:
-    """`hp` (a run record's, or `as_recorded`'s) with every ADDED_KEY it lacks at its recorded value."""
-    return {**ADDED_KEYS, **hp}
+def with_added_keys(hp: dict, method: str) -> dict:
+    """`hp` of `method` (a run record's, or `as_recorded`'s) with each of the method's ADDED_KEYS it lacks at
+    its recorded value."""
+    return {**{k: v for k, v in ADDED_KEYS.items() if k in agent_defaults()[method]}, **hp}
 
 
 def config_hash(hp: dict) -> str:
@@ -519,7 +521,7 @@ def config_hash(hp: dict) -> str:
 
 def recorded_hyperparameters(run: dict) -> dict:
     """A run record's hyperparameters (run.json), `with_added_keys`."""
-    return with_added_keys(run["hyperparameters"])
+    return with_added_keys(run["hyperparameters"], run["cell"]["method"])
 
 
 def digest(obj) -> str:

@@ -163,7 +163,7 @@ def train_cells(cells: list[Cell], hp: dict, dataset_path, out_dirs, config_hash
     bit (README)."""
     if len({(c.method, c.dataset, c.variant) for c in cells}) != 1:
         raise ValueError(f"train_cells: cells must differ only in seed, got {cells}")
-    hp = with_added_keys(hp)  # the train rule passes them `as_recorded`
+    hp = with_added_keys(hp, cells[0].method)  # the train rule passes them `as_recorded`
     announce_platform()
     made_by = io.provenance()  # the commit of the code imported now, whatever the checkout holds at the end
     vmapped = len(cells) > 1

@@ -158,6 +158,13 @@ def test_regression_is_the_recorded_form_and_keeps_the_recorded_config_hash():
     assert C.config_hash({**hp, "split_by_trajectory": True}) != C.config_hash(hp)
     with pytest.raises(ValueError, match="distill_form 'hard': allowed"):
         make_agent("cgcivl", {**hp, "distill_form": "hard"}, action_dim=2)
+    # a config can choose the readings, and only CGCIVL's records gain the keys
+    cfg = C.load(REPO / "config" / "config.yaml")
+    cfg["overrides"]["cgcivl"] = {"distill_form": "constrained", "split_by_trajectory": True}
+    hp = C.resolve(C.load(cfg), C.Cell("cgcivl", "pointmaze-large-stitch-v0", "default", 0))
+    assert (hp["distill_form"], hp["split_by_trajectory"]) == ("constrained", True)
+    assert C.with_added_keys({"lr": 1.0}, "hiql") == {"lr": 1.0}
+    assert C.with_added_keys({"lr": 1.0}, "cgcivl") == {**C.ADDED_KEYS, "lr": 1.0}
 
 
 def test_td_targets_read_the_online_phi():

@@ -22,15 +22,17 @@ def test_truth_classes_and_distances():
 
 
 def test_goal_weights_are_the_samplers_mixture():
-    w = E.goal_weights(0.2, 0.4, 0.4)
-    np.testing.assert_allclose(w.sum(1), 1.0, atol=1e-9)
+    hit, miss = E.goal_weights(0.2, 0.4, 0.4, copies=10)
+    np.testing.assert_allclose((hit + miss).sum(1), 1.0, atol=1e-9)
     rows = E._rows()
-    a0 = rows.index((0, 1, "A", 0))
-    # from A's first row: itself 0.2 + its share of the random goals; state 1 is one step ahead (geometric
-    # offset 1, probability 1 - gamma) and 1/22 of the rows' states
-    assert w[a0, 0] == pytest.approx(0.2 + 0.4 / 22)
-    assert w[a0, 1] == pytest.approx(0.4 * 0.1 + 0.4 / 22)
-    assert w[a0, 10] == pytest.approx(0.4 / 22)  # B's states only as random goals
+    a0, a_last = rows.index((0, 1, "A", 0)), rows.index((7, 7, "A", 8))
+    # from A's first row: itself 0.2 + its share of the random goals (1/22 of the rows' states, 1/220 the row
+    # itself); state 1 is one step ahead (geometric offset 1, probability 1 - gamma)
+    assert hit[a0, 0] == pytest.approx(0.2 + 0.4 / 220) and miss[a0, 0] == pytest.approx(0.4 / 22 - 0.4 / 220)
+    assert miss[a0, 1] == pytest.approx(0.4 * 0.1 + 0.4 / 22) and hit[a0, 1] == 0.0
+    assert miss[a0, 10] == pytest.approx(0.4 / 22)  # B's states only as random goals
+    # the trajectory's last source row: every future goal is clipped onto the row itself, a hit
+    assert hit[a_last, 7] == pytest.approx(0.2 + 0.4 + 0.4 / 220)
 
 
 @pytest.fixture(scope="module")
@@ -47,10 +49,13 @@ def test_exact_td_underestimates_cross_pairs_and_overestimates_the_island(exact_
     pairs = E.truth()
     pairs["V"] = values[pairs.source, pairs.goal]
     err = E.class_errors(pairs, ["V"]).set_index("pair_class").error_mean
-    assert err["cross"] < -0.5 and err["cross"] < 1.5 * err["in_trajectory"]
+    assert err["cross"] < -0.5 and err["cross"] < err["in_trajectory"] - 0.2
     assert err["island"] > 5.0
     assert abs(err["unconnected"]) < 1e-3  # the sinks teach TD the floor
-    assert values[0, 1] == pytest.approx(-1.0) and values[4, 7] == pytest.approx(-(1 - 0.9**3) / 0.1)
+    # success is the goal *row* (cgcivl.sampling): a same-state goal at another row bootstraps, so V(s, s) is
+    # learned a little below 0 and the one-step value follows it
+    assert all(-1.0 < values[s, s] < 0.0 for s in (0, 1, 4, 10))
+    assert values[0, 1] == pytest.approx(-1.0 + E.GAMMA * values[1, 1], abs=1e-6)
 
 
 def test_the_junctions_error_is_the_expectiles(exact_td):

@@ -101,10 +101,10 @@ def weighted_mean(x, weights=None):
 def distillation_loss(v_target, v_d, mask_low: float | None, mask_high: float | None, weights=None):
     """Eq. (12)'s first term: mean of (V_v - V_d)^2, leaving out pairs whose error V_v - V_d lies in
     [mask_low, mask_high] (Appendix C.2's mask), over the pairs of `weights` (all if None). Returns (loss,
-    fraction masked)."""
+    fraction of those pairs masked)."""
     err = v_target - v_d
     masked = in_mask_band(err, mask_low, mask_high)
-    return weighted_mean(jnp.where(masked, 0.0, err**2), weights), masked.mean()
+    return weighted_mean(jnp.where(masked, 0.0, err**2), weights), weighted_mean(masked, weights)
 
 
 def distillation_violation(v_target, v_d, weights=None):

@@ -102,22 +102,26 @@ def truth() -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def goal_weights(p_cur: float, p_traj: float, p_rand: float, discount: float = GAMMA) -> np.ndarray:
-    """[row, g]: the probability that a TD batch pairs row (of `_rows()`) with goal g, as cgcivl.sampling
-    draws it: the row's own state, a later state of its trajectory at a geometric offset (clipped at the
-    trajectory's last source state), or the state of a uniformly random row."""
+def goal_weights(p_cur: float, p_traj: float, p_rand: float, copies: int = 10,
+                 discount: float = GAMMA) -> tuple[np.ndarray, np.ndarray]:
+    """(hit, miss), each [row, g]: the probability that a TD batch pairs row (of `_rows()`) with goal state g
+    and the goal *row* is the row itself (reward 0, mask 0: cgcivl.sampling's success) or another row (reward
+    -1, bootstrapped), as the sampler draws goals: the row itself (p_cur), a later row of its trajectory at a
+    geometric offset clipped at the trajectory's last source row (p_traj), or a uniformly random row of the
+    `copies` copies (p_rand)."""
     rows = _rows()
-    w = np.zeros((len(rows), NUM_STATES))
+    total, hit = np.zeros((len(rows), NUM_STATES)), np.zeros((len(rows), NUM_STATES))
     freq = np.bincount([s for s, _, _, _ in rows], minlength=NUM_STATES) / len(rows)
+    offsets = np.arange(1, 2000)
+    prob = (1.0 - discount) * discount ** (offsets - 1)
     for i, (s, _, name, p) in enumerate(rows):
         states = TRAJECTORIES[name]
         last = len(states) - 2
-        w[i, s] += p_cur
-        offsets = np.arange(1, 2000)
-        prob = (1.0 - discount) * discount ** (offsets - 1)
-        np.add.at(w[i], [states[min(p + o, last)] for o in offsets], p_traj * prob)
-        w[i] += p_rand * freq
-    return w
+        total[i, s] += p_cur
+        np.add.at(total[i], [states[min(p + o, last)] for o in offsets], p_traj * prob)
+        total[i] += p_rand * freq
+        hit[i, s] = p_cur + (p_traj if p == last else 0.0) + p_rand / (copies * len(rows))
+    return hit, total - hit
 
 
 def _expectile(targets, weights, tau: float, iters: int = 50) -> np.ndarray:
@@ -132,13 +136,14 @@ def _expectile(targets, weights, tau: float, iters: int = 50) -> np.ndarray:
 
 
 def td_fixed_point(p_cur: float, p_traj: float, p_rand: float, expectile: float, untrained: float = 0.0,
-                   iters: int = 200) -> np.ndarray:
+                   iters: int = 200, copies: int = 10) -> np.ndarray:
     """[s, g]: the exact fixed point of goal-conditioned expectile TD (Eq. 11) on the problem, every pair a
-    table entry: V(s, g) is the `expectile` of r + gamma V(s', g) over the rows leaving s, weighted by how
-    often the sampler pairs each row with g. A state never a source (19) keeps `untrained` (a network's
-    output there is whatever its neighbours make it; 0 is where a fresh one starts)."""
+    table entry: V(s, g) is the `expectile` of the targets of the rows leaving s, each weighted by how often
+    the sampler pairs it with g (`goal_weights`): 0 where the goal row is the row itself, r + gamma V(s', g)
+    otherwise (so V(s, s) is learned too, a little below 0). A state never a source (19) keeps `untrained`
+    (a network's output there is whatever its neighbours make it; 0 is where a fresh one starts)."""
     rows = _rows()
-    weights = goal_weights(p_cur, p_traj, p_rand)
+    hit, miss = goal_weights(p_cur, p_traj, p_rand, copies)
     src, nxt = np.array([r[0] for r in rows]), np.array([r[1] for r in rows])
     values = np.full((NUM_STATES, NUM_STATES), float(untrained))
     np.fill_diagonal(values, 0.0)
@@ -146,9 +151,9 @@ def td_fixed_point(p_cur: float, p_traj: float, p_rand: float, expectile: float,
     for _ in range(iters):
         new = values.copy()
         for s, out in leaving.items():
-            v = _expectile(-1.0 + GAMMA * values[nxt[out]], weights[out], expectile)
-            trained = np.isfinite(v) & (np.arange(NUM_STATES) != s)
-            new[s, trained] = v[trained]
+            targets = np.concatenate([-1.0 + GAMMA * values[nxt[out]], np.zeros((len(out), NUM_STATES))])
+            v = _expectile(targets, np.concatenate([miss[out], hit[out]]), expectile)
+            new[s, np.isfinite(v)] = v[np.isfinite(v)]
         values = new
     return values
 
@@ -248,6 +253,8 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
                                  theta_d (SAME_PENALTY_WITHOUT_QD);
       alignment (Eq. 13)         mean |V_v - V_d| at most `alignment` on every class;
       floor                      no value more than below_floor under the floor."""
+    if "td_alone" not in set(table.variant):
+        raise ValueError("exact claims: every claim is read against 'td_alone', which the table lacks")
     mean = table.groupby(["variant", "value", "pair_class"]).error_mean.mean()
     td = lambda k: mean["td_alone", "V_theta_v", k]  # noqa: E731
     rows = []
@@ -284,7 +291,7 @@ def render_markdown(table: pd.DataFrame, exact_td: pd.DataFrame, steps: int) -> 
     verdict = claims(table)
     wide = verdict.pivot(index="variant", columns="claim", values="holds").reindex(
         [v for v in SAME_PENALTY_WITHOUT_QD if v in set(verdict.variant)])
-    lines = [f"# CGCIVL's mechanism on the exact problem (cgcivl.analysis.exact)", "",
+    lines = ["# CGCIVL's mechanism on the exact problem (cgcivl.analysis.exact)", "",
              f"Mean error V - V* per pair class ({steps} updates, seeds {', '.join(map(str, seeds))}: mean ± std over "
              f"seeds; for |V_v - V_d| the mean gap). The first row is expectile TD's exact fixed point under the "
              f"same goal sampling. Variants (overrides of CGCIVL's defaults): "
@@ -303,22 +310,33 @@ def render_markdown(table: pd.DataFrame, exact_td: pd.DataFrame, steps: int) -> 
 def exact_td_errors() -> pd.DataFrame:
     """`class_errors` of expectile TD's exact fixed point under CGCIVL's goal sampling on the problem."""
     hp = problem_hp("cgcivl")
+    if not hp["value_geom_sample"]:
+        raise ValueError("exact TD fixed point: goal_weights draws geometric future offsets (value_geom_sample: true)")
     exact = td_fixed_point(hp["value_p_curgoal"], hp["value_p_trajgoal"], hp["value_p_randomgoal"], hp["expectile"])
     pairs = truth()
     pairs["V"] = exact[pairs.source, pairs.goal]
     return class_errors(pairs, ["V"])
 
 
-def write_tables(out_csv, out_md, steps: int = 6000, seeds=(0, 1, 2), variants: dict = VARIANTS) -> pd.DataFrame:
-    """Measure every variant and write the tidy table (CSV) and its rendering with the claims (markdown)."""
+def write_table(out_csv, steps: int = 6000, seeds=(0, 1, 2), variants: dict = VARIANTS) -> pd.DataFrame:
+    """Measure every variant and write the tidy table (CSV)."""
     from cgcivl import io
 
     table = measure(variants, steps, seeds)
     with io.atomic_path(out_csv) as tmp:
         table.to_csv(tmp, index=False)
-    with io.atomic_path(out_md) as tmp:
-        Path(tmp).write_text(render_markdown(table, exact_td_errors(), steps))
     return table
+
+
+def write_report(table_csv, out_md, steps: int) -> str:
+    """The rendering of `write_table`'s CSV (trained for `steps` updates), with expectile TD's exact fixed point
+    and the claims."""
+    from cgcivl import io
+
+    text = render_markdown(pd.read_csv(table_csv), exact_td_errors(), steps)
+    with io.atomic_path(out_md) as tmp:
+        Path(tmp).write_text(text)
+    return text
 
 
 def main(argv=None) -> int:
@@ -332,8 +350,8 @@ def main(argv=None) -> int:
         print(f"error: variants {unknown}: allowed {list(VARIANTS)}", file=sys.stderr)
         return 2
     out = Path(args.out)
-    write_tables(out, out.with_suffix(".md"), args.steps, args.seeds, {k: VARIANTS[k] for k in args.variants})
-    print(out.with_suffix(".md").read_text())
+    write_table(out, args.steps, args.seeds, {k: VARIANTS[k] for k in args.variants})
+    print(write_report(out, out.with_suffix(".md"), args.steps))
     return 0
 
 

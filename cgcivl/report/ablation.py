@@ -14,7 +14,7 @@ import pandas as pd
 from cgcivl import io
 from cgcivl.results import RUN_KEYS, load_finals
 
-POLICY_VALUES = ("V_theta_v", "V")  # the value each method's policy reads (CGCIVL's theta_v; HIQL's, GCIVL's V)
+POLICY_VALUES = ("V_theta_v", "V")  # the value the policy reads (CGCIVL's theta_v at policy_value: theta_v; HIQL's V)
 # The advantage-sign columns shown: (step, goal class, band)
 SIGNS = {"signs subgoal, cross far": ("subgoal", "connected", "far"), "signs subgoal, all": ("subgoal", "all", "all"),
          "signs transition, cross far": ("transition", "connected", "far"),
@@ -26,7 +26,10 @@ COLUMNS = [*ERRORS, *SIGNS, "success"]
 
 def run_scores(summary: pd.DataFrame) -> dict:
     """One run's numbers for the policy's value, from its Section 3 summary (cgcivl.analysis.pairs.analyse)."""
-    value = next(v for v in POLICY_VALUES if v in set(summary.value))
+    value = next((v for v in POLICY_VALUES if v in set(summary.value)), None)
+    if value is None:
+        raise ValueError(f"ablation: run {summary.run.iloc[0]} has none of the policy values {list(POLICY_VALUES)}; "
+                         f"it has {sorted(set(summary.value))}")
     rows = summary[summary.value == value]
     classes = rows[rows.step.isna()].set_index("pair_class") if "step" in rows else rows.set_index("pair_class")
     out = {name: float(classes.loc[k, col]) for name, (k, col) in ERRORS.items()}

@@ -43,7 +43,7 @@ def advantage_table(frame: pd.DataFrame) -> pd.DataFrame:
     """The advantage-sign rows of `frame` as one row per run, value and step, a column per SIGN_COLUMNS."""
     signs = frame[frame.pair_class == "advantage_sign"]
     wide = signs.pivot_table(index=["run", "value", "step"], columns=["goal_class", "band"], values="sign_accuracy",
-                             sort=False)
+                             sort=False, dropna=False)
     out = pd.DataFrame({label: wide[key] for key, label in SIGN_COLUMNS.items() if key in wide})
     keys = signs.drop_duplicates(["run", "value", "step"]).set_index(["run", "value", "step"])
     out["far from"] = keys.far_from_hops

@@ -109,11 +109,10 @@ rule section3_report:
 
 
 rule exact_problem:
-    # CGCIVL's mechanism on the exact small problem (cgcivl.analysis.exact): every reading's value errors per
-    # pair class, over the config's `exact` seeds, and the claims of Section 4 checked on them.
+    # CGCIVL's mechanism on the exact small problem (cgcivl.analysis.exact): every reading trained, its value
+    # errors per pair class over the config's `exact` seeds.
     output:
-        csv=f"{FIGS}/exact_problem.csv",
-        md=f"{FIGS}/exact_problem.md",
+        f"{FIGS}/exact_problem.csv",
     params:
         steps=config.get("exact", {}).get("steps", 6000),
         seeds=config.get("exact", {}).get("seeds", [0, 1, 2]),
@@ -124,6 +123,24 @@ rule exact_problem:
         gpu=0,
     script:
         "../scripts/exact_problem.py"
+
+
+rule exact_problem_report:
+    # The exact problem's table rendered: expectile TD's exact fixed point beside the trained readings, and the
+    # claims of Section 4 checked on them.
+    input:
+        rules.exact_problem.output,
+    output:
+        f"{FIGS}/exact_problem.md",
+    params:
+        steps=config.get("exact", {}).get("steps", 6000),
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+        gpu=0,
+    script:
+        "../scripts/exact_problem_report.py"
 
 
 rule ablation:
@@ -153,5 +170,5 @@ rule ablation:
 rule mechanism:
     # CGCIVL's mechanism measured: the exact problem and the ablation of the config (config/mechanism.yaml).
     input:
-        rules.exact_problem.output,
+        rules.exact_problem_report.output,
         rules.ablation.output,

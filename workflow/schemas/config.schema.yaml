@@ -474,6 +474,9 @@ $defs:
       distill_mask_high: {type: [number, "null"]}
       policy_value: {enum: [theta_v, theta_d]}
       dist_value: {enum: [neg_distance, discounted]}
+      distill_form: {enum: [regression, constrained]}
+      distill_eps: {type: number, exclusiveMinimum: 0}
+      split_by_trajectory: {type: boolean}
       flat_alpha: {type: number, minimum: 0}
       hierarchical: {type: boolean}
       quasimetric_distillation: {type: boolean}

@@ -1,4 +1,4 @@
-# rule exact_problem: CGCIVL's readings on the exact small problem (cgcivl.analysis.exact).
-from cgcivl.analysis.exact import write_tables
+# rule exact_problem: CGCIVL's readings trained on the exact small problem (cgcivl.analysis.exact).
+from cgcivl.analysis.exact import write_table
 
-write_tables(snakemake.output.csv, snakemake.output.md, snakemake.params.steps, snakemake.params.seeds)  # noqa: F821
+write_table(snakemake.output[0], snakemake.params.steps, snakemake.params.seeds)  # noqa: F821
