@@ -91,8 +91,10 @@ def hop_distances(src, goal, obs, next_obs, cell_size: float, dims: int) -> np.n
 
 def step_distances(src, goal, traj_end, obs, next_obs, cell_size: float, dims: int, subgoal_steps: int) -> dict:
     """The two steps a policy's advantage reads from each source row, and their distances to the goal row:
-    `next_hops` from s' (the row's next state), `subgoal` (the row min(t + k, last row of the trajectory),
-    HIQL's subgoal) and `subgoal_hops` from its state."""
+    `next_hops` from s' (the row's next state), `subgoal` (the row min(t + k, last row of the trajectory):
+    HIQL's low-level subgoal, and its high-level target for goals beyond it; for an in-trajectory goal nearer
+    than k steps the high level targets the goal itself, which this step passes, so there the true sign is
+    negative) and `subgoal_hops` from its state."""
     cell_of_row, cell_of_next, adjacency = cell_graph(obs, next_obs, cell_size, dims)
     subgoal = np.minimum(src + subgoal_steps, traj_end[src])
     return {"next_hops": cell_distances(cell_of_next[src], cell_of_row[goal], adjacency), "subgoal": subgoal,
