@@ -1,7 +1,7 @@
 """An exact small problem for CGCIVL's mechanism (Section 4): what expectile TD gets wrong on it, and what
 the quasimetric, the penalty and the alignment each change.
 
-    python -m cgcivl.analysis.exact --out exact_problem.csv [--steps 6000] [--seeds 0 1 2] [--variants ...]
+    python -m cgcivl.analysis.exact --out exact_problem.csv --report exact_problem.md [--steps 6000] [--seeds 0 1 2]
 
 The dataset, 20 states observed as one-hot vectors, discount 0.9 (floor -1 / (1 - gamma) = -10):
   trajectory A  0 -> 1 -> 2 -> 3 -> 4 -> 5 -> 6 -> 7, then 7 -> 7 (a sink: the end of A stays put)
@@ -344,14 +344,15 @@ def main(argv=None) -> int:
     parser.add_argument("--steps", type=int, default=6000)
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     parser.add_argument("--variants", nargs="+", default=list(VARIANTS), help=f"of {list(VARIANTS)}")
-    parser.add_argument("--out", required=True, help="the tidy table (.csv); its rendering beside it (.md)")
+    parser.add_argument("--out", required=True, help="the tidy table (.csv)")
+    parser.add_argument("--report", help="also render it with the claims here (.md)")
     args = parser.parse_args(argv)
     if unknown := sorted(set(args.variants) - set(VARIANTS)):
         print(f"error: variants {unknown}: allowed {list(VARIANTS)}", file=sys.stderr)
         return 2
-    out = Path(args.out)
-    write_table(out, args.steps, args.seeds, {k: VARIANTS[k] for k in args.variants})
-    print(write_report(out, out.with_suffix(".md"), args.steps))
+    write_table(args.out, args.steps, args.seeds, {k: VARIANTS[k] for k in args.variants})
+    if args.report:
+        print(write_report(args.out, args.report, args.steps))
     return 0
 
 

@@ -110,19 +110,21 @@ rule section3_report:
 
 rule exact_problem:
     # CGCIVL's mechanism on the exact small problem (cgcivl.analysis.exact): every reading trained, its value
-    # errors per pair class over the config's `exact` seeds.
+    # errors per pair class over the config's `exact` seeds. A shell command, not a script: a committed table
+    # stands in a fresh clone (a script rule's output without Snakemake's records counts as code changed).
     output:
         f"{FIGS}/exact_problem.csv",
     params:
         steps=config.get("exact", {}).get("steps", 6000),
-        seeds=config.get("exact", {}).get("seeds", [0, 1, 2]),
+        seeds=" ".join(str(s) for s in config.get("exact", {}).get("seeds", [0, 1, 2])),
+        python=sys.executable,
     threads: 1
     resources:
         mem_mb=3000,
         runtime=120,
         gpu=0,
-    script:
-        "../scripts/exact_problem.py"
+    shell:
+        "{params.python:q} -m cgcivl.analysis.exact --out {output:q} --steps {params.steps} --seeds {params.seeds}"
 
 
 rule exact_problem_report:
