@@ -209,3 +209,56 @@ def test_workers_do_not_change_the_data(tiny_pointmaze, tmp_path):
         np.testing.assert_array_equal(np.asarray(a["observations"]), np.asarray(b["observations"]))
         np.testing.assert_array_equal(np.asarray(a["actions"]), np.asarray(b["actions"]))
     assert not np.array_equal(np.asarray(one[0]["observations"]), np.asarray(one[2]["observations"]))
+
+
+class _Space:
+    def __init__(self, shape, low=-1.0, high=1.0):
+        self.shape, self.low, self.high = shape, np.full(shape, low), np.full(shape, high)
+
+
+def test_protocol_check_counts_moving_episodes_and_gates_long_ones():
+    from cgcivl.data import check
+
+    # Three 250-step maze episodes: the first walks 5 units, the second stays, the third steps 2 units out.
+    qpos = np.zeros((750, 2), np.float32)
+    qpos[:250, 0] = np.linspace(0, 5, 250)
+    qpos[500:, 1] = np.linspace(0, 2, 250)
+    terminals = np.zeros(750, bool)
+    terminals[[249, 499, 749]] = True
+    arrays = {"observations": qpos, "actions": np.full((750, 2), 0.5, np.float32), "terminals": terminals,
+              "qpos": qpos}
+    env = type("Env", (), {"observation_space": _Space((2,)), "action_space": _Space((2,))})()
+    env.unwrapped = type("Maze", (), {"_maze_unit": 4.0})()
+    record = check.check(arrays, {"num_episodes": 3, "max_episode_steps": 250}, env)
+    assert record["episodes"] == {"count": 3, "expected": 3}
+    assert record["episode_steps"] == {"min": 250, "max": 250, "cap": 250}
+    assert record["moved_share"] == pytest.approx({"agent": 1 / 3, "any": 1 / 3})
+    problems = check.failures(record)
+    assert len(problems) == 1 and "33%" in problems[0]
+    assert check.failures(record, gated=False) == []
+    # With a 2-unit cell the third episode moves too: 2 of 3, above the 50% gate.
+    env.unwrapped._maze_unit = 2.0
+    assert check.failures(check.check(arrays, {}, env)) == []
+    # Actions outside the env's box are named.
+    arrays["actions"][3, 1] = 1.5
+    assert "outside the env's" in check.failures(check.check(arrays, {}, env), gated=False)[0]
+
+
+def test_protocol_check_of_manipspace_objects_and_buttons():
+    from cgcivl.data import check
+
+    env = __import__("ogbench").make_env_and_datasets("scene-play-v0", env_only=True)
+    objects = check.moving_objects(env)
+    assert set(objects) == {"object_joint_0", "drawer_slide", "window_slide"}
+    assert objects["object_joint_0"] == ("free", 14) and objects["drawer_slide"] == ("slide", 23)
+    n = 400
+    qpos = np.zeros((2 * n, 25), np.float32)
+    qpos[:n, 14] = np.linspace(0, 0.01, n)          # episode 1: the cube creeps 1 cm (not a move)
+    qpos[n:, 23] = np.linspace(0, -0.1, n)          # episode 2: the drawer opens 10 cm
+    buttons = np.zeros((2 * n, 2), np.int64)
+    buttons[100:, 0] = 1                            # episode 1: a button toggled
+    terminals = np.zeros(2 * n, bool)
+    terminals[[n - 1, 2 * n - 1]] = True
+    share = check.moved_share({"qpos": qpos, "button_states": buttons}, check.episode_bounds(terminals),
+                              objects, None)
+    assert share == {"object_joint_0": 0.0, "drawer_slide": 0.5, "window_slide": 0.0, "buttons": 0.5, "any": 1.0}

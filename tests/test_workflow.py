@@ -73,6 +73,15 @@ def test_long_scale_plans_its_row_curves_value_analysis_and_per_run_rows(workdir
     assert "paper_figs/long/runs/cgcivl/pointmaze-large-stitch-v0/default/seed2.csv" in out
 
 
+def test_families_scale_plans_the_expert_four_datasets_and_commits_their_records(workdir):
+    out = snakemake(workdir, "-n", "--cores", "2", "all", "--configfile", "config/families.yaml").stdout
+    for job, count in (("expert", 1), ("expert_gate", 1), ("expert_record", 1), ("dataset", 4),
+                       ("dataset_record", 4), ("train", 84), ("run_rows", 84), ("curves", 1), ("reproduction", 1)):
+        assert re.search(rf"^{job}\s+{count}$", out, re.M), job
+    reads = re.search(r"^rule reproduction:\n    input: (.*)$", out, re.M).group(1).split(", ")
+    assert "paper_figs/families/experts/ant.json" in reads  # the committed expert record, not results/
+
+
 def test_run_records_overlay_makes_the_default_run_commit_its_records_and_keeps_the_rest(workdir):
     # How our own default run outlives a machine session; a user's default run writes no records.
     one_seed = ["-n", "--cores", "2", "--config", "restrict={seeds: [0]}", "--configfile", "config/config.yaml"]
@@ -299,7 +308,15 @@ def test_expert_gate_decides_whether_an_ant_maze_is_collected(workdir):
     assert (expert / "params.msgpack").exists() and (expert / "curve.parquet").exists()
     assert not (expert / "gate.json").exists() and not (workdir / data).exists()
 
-    cfg["experts"]["ant"]["gate"]["min_speed"] = -100.0  # a gate any policy passes: collection goes on
+    # A gate any policy passes: the expert is used, but the dataset's own check (cgcivl.data.check) finds
+    # that the ant never leaves its cell in OGBench's 201-step stitch episodes, and writes nothing.
+    cfg["experts"]["ant"]["gate"]["min_speed"] = -100.0
+    (workdir / "antchain.yaml").write_text(yaml.safe_dump(cfg))
+    proc = snakemake(workdir, "--cores", "2", "--configfile", "antchain.yaml", "--", data, check=False)
+    assert proc.returncode != 0 and "something moves in only" in proc.stdout + proc.stderr
+    assert not (workdir / data).exists()
+
+    cfg["experts"]["ant"]["gate"]["smoke"] = True  # a smoke gate: recorded, passed, not gated on movement
     (workdir / "antchain.yaml").write_text(yaml.safe_dump(cfg))
     snakemake(workdir, "--cores", "2", "--configfile", "antchain.yaml", "--", data)
     sidecar = json.loads((workdir / (data + ".json")).read_text())

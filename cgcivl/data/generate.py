@@ -15,6 +15,7 @@ import numpy as np
 from tqdm import tqdm
 
 from cgcivl import io
+from cgcivl.data import check as protocol_check
 from cgcivl.data import format as fmt
 from cgcivl.data import locomaze, manipspace
 
@@ -66,20 +67,34 @@ def generate(protocol: dict, train_path, show_progress: bool = True, workers: in
     env = eval_env(protocol["dataset"])
     splits = {"train": (train_path, fmt.to_arrays(episodes[:n_train]), n_train),
               "val": (fmt.val_path(train_path), fmt.to_arrays(episodes[n_train:]), n_val)}
+    expert = expert_provenance(protocol["expert_dir"]) if protocol.get("expert_dir") else None
+    checks = {}
     for split, (path, arrays, _) in splits.items():  # both checked before either is written
         fmt.validate_arrays(arrays, str(path), **fmt.expectations(protocol, env, split))
+        checks[split] = checked(arrays, protocol, env, split, path, expert)
     files = {}
     for path, arrays, n_episodes in splits.values():
         fmt.save(path, arrays)  # atomic: a killed job leaves no file
         files[path.name] = {"episodes": n_episodes, "transitions": int(len(arrays["observations"])),
                             "sha256": io.sha256(path)}
     steps = sum(f["transitions"] for f in files.values())
-    sidecar = {"protocol": protocol, "source": "generated", "files": files, "wall_time_s": wall,
+    sidecar = {"protocol": protocol, "source": "generated", "files": files, "check": checks, "wall_time_s": wall,
                "steps_per_s": steps / wall, "workers": workers, "created": io.utc_now(), **io.provenance()}
-    if protocol.get("expert_dir"):
-        sidecar["expert"] = expert_provenance(protocol["expert_dir"])
+    if expert is not None:
+        sidecar["expert"] = expert
     io.save_json(str(train_path) + ".json", sidecar)
     return sidecar
+
+
+def checked(arrays: dict, protocol: dict, env, split: str, path, expert: dict | None) -> dict:
+    """The split's protocol check (cgcivl.data.check); a DatasetError naming the file where it fails. Data
+    collected by a smoke expert (which cannot walk) are recorded, not gated on movement."""
+    record = protocol_check.check(arrays, fmt.expectations(protocol, None, split), env)
+    smoke = bool(((expert or {}).get("gate") or {}).get("smoke", False))
+    problems = protocol_check.failures(record, gated=not smoke)
+    if problems:
+        raise fmt.DatasetError(f"{path}: " + "; ".join(problems))
+    return record
 
 
 def expert_provenance(expert_dir) -> dict:
@@ -113,13 +128,15 @@ def use_official(protocol: dict, files: tuple[Path, Path], train_path) -> dict:
     full["num_val_episodes"] = max(1, full["num_full_train_episodes"] // 10)
     full["num_train_episodes"] = full["num_full_train_episodes"]
     env = eval_env(protocol["dataset"])
-    out = {}
+    out, checks = {}, {}
     for split, src, dst in (("train", files[0], train_path), ("val", files[1], fmt.val_path(train_path))):
         fmt.validate_file(src, **fmt.expectations(full, env, split))
+        with np.load(src) as f:
+            checks[split] = checked({k: f[k] for k in f.files}, full, env, split, src, None)
         with io.atomic_path(dst) as tmp:
             shutil.copyfile(src, tmp)
         out[dst.name] = {"source_file": str(src), "sha256": io.sha256(dst)}
-    sidecar = {"protocol": protocol, "source": "official", "files": out, "created": io.utc_now(), **io.provenance()}
+    sidecar = {"protocol": protocol, "source": "official", "files": out, "check": checks, "created": io.utc_now(), **io.provenance()}
     io.save_json(str(train_path) + ".json", sidecar)
     return sidecar
 

@@ -313,6 +313,17 @@ def load_policy(expert_dir) -> Callable[[np.ndarray], np.ndarray]:
     return policy
 
 
+def expert_record(expert_dir) -> dict:
+    """What is committed of a trained expert: its record (`expert.json`: settings, dims, wall time,
+    provenance) with its gate's result and its training curve (one row per log interval) inside."""
+    expert_dir = Path(expert_dir)
+    record = json.loads((expert_dir / "expert.json").read_text())
+    gate_path = expert_dir / "gate.json"
+    curve = pd.read_parquet(expert_dir / "curve.parquet")
+    return {**record, "gate": json.loads(gate_path.read_text()) if gate_path.exists() else None,
+            "curve": json.loads(curve.to_json(orient="records"))}
+
+
 def direction_velocities(policy, env, directions: np.ndarray, steps: int) -> np.ndarray:
     """Mean velocity along each commanded direction over `steps` steps of the deterministic policy
     (an episode that ends early, e.g. by a fall, counts the distance covered over the full time)."""

@@ -100,6 +100,18 @@ def keep_or_copy_record(source, out, root=None) -> None:
         io.save_json(out, portable_record(json.loads(Path(source).read_text()), root))
 
 
+def keep_or_write_expert_record(expert_dir, out) -> None:
+    """Rule expert_record: a trained expert's record, gate and curve in one JSON (sac.expert_record), or,
+    where the committed one stands (`expert_dir` None), that one kept."""
+    if expert_dir is None:
+        if not Path(out).exists():
+            raise FileNotFoundError(f"{out}: no committed expert record, and no expert to write it from")
+        return
+    from cgcivl.data.sac import expert_record
+
+    io.save_json(out, expert_record(expert_dir))
+
+
 def rows_stand_for_run(rows_path, eval_path, config_hash: str) -> bool:
     """Whether a run's committed rows stand for the run, so that a report reads them instead of training it
     again: they exist, the run's own eval.parquet is not here (results/ does not outlive the machine; where
@@ -157,9 +169,14 @@ def main(argv=None) -> int:
     copy.add_argument("--source", help="the file to copy; absent: the committed copy stands for the run")
     copy.add_argument("--run-record-of", metavar="ROOT",
                       help="the source is a run.json of a run in checkout ROOT: its copy names paths within ROOT")
+    expert = commands.add_parser("keep-expert", help="an expert's record, gate and curve (keep_or_write_expert_record)")
+    expert.add_argument("out")
+    expert.add_argument("--expert-dir", help="the expert's directory; absent: the committed record stands")
     args = parser.parse_args(argv)
     if args.command == "keep-rows":  # an empty value (a rule without input) is an absent one
         keep_or_write_run_rows(args.eval or None, args.final_evals, args.out)
+    elif args.command == "keep-expert":
+        keep_or_write_expert_record(args.expert_dir or None, args.out)
     else:
         keep_or_copy_record(args.source or None, args.out, args.run_record_of or None)
     return 0

@@ -155,6 +155,35 @@ def sidecar_stands(dataset):
             and json.loads(committed.read_text()).get("protocol") == C.dataset_protocol(config, dataset, RESULTS))
 
 
+def committed_expert(kind):
+    return f"{FIGS}/experts/{kind}.json"
+
+
+def expert_record(kind):
+    """What a report reads of an expert (its record, with its gate and curve where committed): the committed
+    record where the config commits run rows (written by expert_record), else the expert's own record."""
+    return committed_expert(kind) if RUN_ROWS else f"{RESULTS}/experts/{kind}/expert.json"
+
+
+def expert_stands(kind):
+    """Whether the committed record of an expert was trained with the settings the config now gives it."""
+    committed = Path(committed_expert(kind))
+    trained_with = {k: v for k, v in C.expert_hp(config, kind).items() if k != "gate"}
+    return committed.exists() and json.loads(committed.read_text()).get("hyperparameters") == trained_with
+
+
+def expert_record_input(w):
+    """Rule expert_record's input: the expert and its passed gate, or nothing where the committed record
+    stands (as dataset_record_input)."""
+    if expert_stands(w.kind):
+        return []
+    return [f"{RESULTS}/experts/{w.kind}/expert.json", f"{RESULTS}/experts/{w.kind}/gate.json"]
+
+
+def expert_source(w, input):
+    return str(Path(input[0]).parent) if input else ""
+
+
 def dataset_record_input(w):
     """Rule dataset_record's input: the dataset's sidecar, or nothing where a standing committed copy exists.
     The copy is kept then even where the dataset has been collected again for training: the collection is

@@ -142,7 +142,7 @@ rule reproduction:
         previous=[PREVIOUS["table1"]] if PREVIOUS else [],
         runs=f"{FIGS}/runs.csv",  # the runs' timings (wall time per phase)
         sidecars=[sidecar_record(dataset) for dataset in REPORTED_DATASETS],
-        experts=expand(rules.expert.output.record, kind=REPORTED_EXPERTS),
+        experts=[expert_record(kind) for kind in REPORTED_EXPERTS],
     output:
         report_item(f"{FIGS}/reproduction_tables.md", "reproduction", "Reproduction", "the cited tables",
                     format="markdown"),
