@@ -183,6 +183,31 @@ def test_committed_dataset_sidecars_stand_for_datasets_no_longer_here(tmp_path):
     assert stale.returncode != 0 and str(record.relative_to(root)) in stale.stderr
 
 
+def test_a_committed_expert_record_stands_for_an_expert_no_longer_here(tmp_path):
+    # Rule reproduction's wall-time table reads the expert's record; where the config commits run rows it
+    # reads the committed one (rule expert_record), so rendering committed runs trains no expert, unless the
+    # record was trained with other settings than the config now gives the expert.
+    from cgcivl import config as C
+
+    root = copy_tracked(tmp_path / "clone")
+    cfg = C.load(REPO / "config" / "families.yaml")
+    record = root / "paper_figs" / "families" / "experts" / "ant.json"
+    record.parent.mkdir(parents=True, exist_ok=True)
+    trained_with = {k: v for k, v in C.expert_hp(cfg, "ant").items() if k != "gate"}
+    record.write_text(json.dumps({"kind": "ant", "hyperparameters": trained_with, "wall_time_s": 1.0}))
+    os.utime(record, (0, 0))
+    args = ["-n", "--cores", "2", str(record.relative_to(root)), "--configfile", "config/families.yaml"]
+    standing = snakemake(root, *args)
+    assert "Nothing to be done" in standing.stdout + standing.stderr
+    record.write_text(json.dumps({"kind": "ant", "hyperparameters": {**trained_with, "train_steps": 10}}))
+    stale = snakemake(root, *args, check=False)
+    assert stale.returncode != 0 and str(record.relative_to(root)) in stale.stderr
+    record.unlink()  # as the error says: without the record, the expert trains again
+    retrain = snakemake(root, *args).stdout
+    for job in ("expert", "expert_gate", "expert_record"):
+        assert re.search(rf"^{job}\s+1$", retrain, re.M), job
+
+
 def test_bad_config_stops_before_any_job(workdir):
     bad = yaml.safe_load((REPO / "config" / "smoke.yaml").read_text())
     bad["seeds"] = []

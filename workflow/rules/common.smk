@@ -282,11 +282,19 @@ def stale_sidecars(datasets):
     return [committed_sidecar(d) for d in datasets if Path(committed_sidecar(d)).exists() and not sidecar_stands(d)]
 
 
+def stale_experts(datasets):
+    """The committed expert records of the experts `datasets` are collected with, trained under other
+    settings than the config now gives the expert."""
+    kinds = sorted({C.expert_kind(d) for d in datasets} - {None})
+    return [committed_expert(k) for k in kinds if Path(committed_expert(k)).exists() and not expert_stands(k)]
+
+
 # Stale committed records stop the workflow before any job. Snakemake would keep them and report their old
 # numbers: a job whose output exists is not run again for an input that is missing (the run they need).
 ALL_CELLS = C.all_cells(config)
-if RUN_ROWS and (STALE := stale_records(ALL_CELLS) + stale_sidecars(sorted({cell.dataset for cell in ALL_CELLS}))):
+ALL_DATASETS = sorted({cell.dataset for cell in ALL_CELLS})
+if RUN_ROWS and (STALE := stale_records(ALL_CELLS) + stale_sidecars(ALL_DATASETS) + stale_experts(ALL_DATASETS)):
     sys.exit(f"error: {len(STALE)} committed records do not stand for their runs or datasets (rows written under "
-             f"other hyperparameters than the config now gives the cell, copies without their rows, or a "
-             f"dataset's sidecar of another protocol): {', '.join(STALE[:6])}{', ...' if len(STALE) > 6 else ''}. "
-             f"Delete them (git rm) to train those runs, or collect those datasets, again.")
+             f"other hyperparameters than the config now gives the cell, copies without their rows, a "
+             f"dataset's sidecar of another protocol or an expert's record of other settings): {', '.join(STALE[:6])}{', ...' if len(STALE) > 6 else ''}. "
+             f"Delete them (git rm) to train those runs or experts, or collect those datasets, again.")
