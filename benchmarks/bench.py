@@ -1,17 +1,18 @@
 """Benchmarks (a command, not tests); results and how to read them in BENCHMARKS.md.
 
-    python -m cgcivl.bench                  # a table
-    python -m cgcivl.bench --json           # one JSON record per measurement
-    python -m cgcivl.bench --only agents    # one group: matmul, iqe, agents (steps/s, GFLOP/s, fraction of
+    python benchmarks/bench.py                  # a table
+    python benchmarks/bench.py --json           # one JSON record per measurement
+    python benchmarks/bench.py --only agents    # one group: matmul, iqe, agents (steps/s, GFLOP/s, fraction of
                                             # the matmul peak), host (host fraction, NumPy-loop baseline,
                                             # vmapped seeds), cgcivl (where its step goes), eval, generation
-    python -m cgcivl.bench --sizes paper    # sizes: smoke, default (config.yaml's), paper
-    python -m cgcivl.bench --only compare --sizes default   # every agent's steps/s and op count, this
-                                            # tree against --baseline (a commit; default BASELINE), side by side
-    python -m cgcivl.bench --only arrangement --sizes default   # seed-steps/s of the machine: jobs side by
+    python benchmarks/bench.py --sizes paper    # sizes: smoke, default (config.yaml's), paper
+    python benchmarks/bench.py --only compare --sizes default --baseline COMMIT   # every agent's steps/s and
+                                            # op count, this tree against the commit's, side by side
+    python benchmarks/bench.py --only arrangement --sizes default   # seed-steps/s of the machine: jobs side by
                                             # side x seeds vmapped per job x pinned to a core each or not
-    python -m cgcivl.bench --only profile --sizes default   # the 2-core default profile's seed-steps/s,
-                                            # --baseline's code as the default run trained it against now
+    python benchmarks/bench.py --only profile --sizes default --baseline COMMIT   # the 2-core default
+                                            # profile's seed-steps/s, the commit's code as the default run
+                                            # trained it against this tree's as it trains now
 
 Every number is measured in this run on this machine. Agent throughput is gradient steps per second of
 the compiled training chunk (sampling on device included), after compilation, on a synthetic dataset with
@@ -35,22 +36,27 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from probe import synthetic_data  # benchmarks/probe.py, beside this file
+
 from cgcivl import config as C
 from cgcivl import io, nets, sampling
-from cgcivl.bench_probe import synthetic_data
 
 SIZE_KEYS = ("batch_size", "value_hidden_dims", "actor_hidden_dims", "latent_dim")
+# A size: the config whose `overrides.all` sets it on OGBench's defaults (paper: none, OGBench's published
+# sizes and batch 1024; CGCIVL's from the paper).
+SIZE_CONFIGS = {"smoke": "smoke.yaml", "default": "config.yaml", "paper": None}
+REPO_ROOT = Path(__file__).resolve().parent.parent
 
 
-def config_sizes(name: str) -> dict:
-    """The network and batch sizes a config file sets for every method (`overrides.all`)."""
-    overrides = C.load(C.CONFIG_DIR / name)["overrides"].get("all", {})
+@functools.cache
+def size_overrides(size: str) -> dict:
+    """The network and batch sizes a scale's config file sets for every method."""
+    if SIZE_CONFIGS[size] is None:
+        return {}
+    overrides = C.load(C.CONFIG_DIR / SIZE_CONFIGS[size])["overrides"].get("all", {})
     return {k: overrides[k] for k in SIZE_KEYS if k in overrides}
 
 
-# name: overrides on OGBench's defaults, read from the config of that scale (paper = OGBench's published
-# sizes, batch 1024; CGCIVL's from the paper)
-SIZES = {"smoke": config_sizes("smoke.yaml"), "default": config_sizes("config.yaml"), "paper": {}}
 CHUNK_STEPS = {"smoke": 200, "default": 100, "paper": 10}  # updates per timed chunk
 
 
@@ -89,7 +95,7 @@ def bench_iqe(batch: int = 1024, latent: int = 512, per_component: int = 8) -> l
 
 def agent_hp(method: str, size: str) -> dict:
     hp = dict(C.agent_defaults()[method])
-    hp.update({k: v for k, v in SIZES[size].items() if k in hp})
+    hp.update({k: v for k, v in size_overrides(size).items() if k in hp})
     C.apply_goal_alphas(hp)
     return hp
 
@@ -314,11 +320,6 @@ def bench_host(sizes) -> list[dict]:
     return out
 
 
-# The last commit before one forward per network and parameter set (issue 19): `compare`'s baseline.
-BASELINE = "18e71e5"
-REPO_ROOT = Path(__file__).resolve().parent.parent
-
-
 @contextlib.contextmanager
 def checkout_of(commit: str):
     """A temporary copy of `commit`'s cgcivl/ and config/ (git archive), removed afterwards."""
@@ -333,7 +334,7 @@ def checkout_of(commit: str):
 
 
 def probe_cmd(tree, method: str, hp: dict, steps: int, seeds: int = 1, *extra) -> list[str]:
-    return [sys.executable, str(REPO_ROOT / "cgcivl" / "bench_probe.py"), "--tree", str(tree), "--method", method,
+    return [sys.executable, str(REPO_ROOT / "benchmarks" / "probe.py"), "train", "--tree", str(tree), "--method", method,
             "--hp", json.dumps(hp), "--steps", str(steps), "--seeds", str(seeds), *extra]
 
 
@@ -354,17 +355,17 @@ def probe_result(proc, what: str) -> dict:
     """The JSON line a started probe prints, once it ends."""
     out, err = proc.communicate()
     if proc.returncode != 0:
-        raise RuntimeError(f"bench_probe {what} failed:\n{err[-3000:]}")
+        raise RuntimeError(f"probe {what} failed:\n{err[-3000:]}")
     return json.loads(out.strip().splitlines()[-1])
 
 
 def probe(tree, method: str, hp: dict, steps: int) -> dict:
-    """bench_probe.py in a fresh process on `tree`'s cgcivl, pinned to one core."""
+    """benchmarks/probe.py in a fresh process on `tree`'s cgcivl, pinned to one core."""
     one_core = [min(os.sched_getaffinity(0))]
     return probe_result(start_probe(probe_cmd(tree, method, hp, steps), one_core, cwd=tree), f"{method} on {tree}")
 
 
-def bench_compare(sizes, baseline: str = BASELINE, rounds: int = 2, methods=None) -> list[dict]:
+def bench_compare(sizes, baseline: str, rounds: int = 2, methods=None) -> list[dict]:
     """Steps/s and op count of every agent, this tree against `baseline`, each pinned to one core, measured
     alternately (baseline, this, baseline, this: drifts of a shared machine hit both) and the best kept."""
     from cgcivl.agents import AGENTS
@@ -428,7 +429,7 @@ def bench_arrangements(sizes, methods=None) -> list[dict]:
     return out
 
 
-def bench_profile(sizes, baseline: str = BASELINE, methods=None) -> list[dict]:
+def bench_profile(sizes, baseline: str, methods=None) -> list[dict]:
     """The 2-core default profile's throughput, before and now, per agent: `baseline`'s code as the
     default run trained it (two jobs side by side, each free to use every core) against this tree's as
     config.yaml trains it now (two jobs, each pinned to a core of its own: run.pin_cores). Seed-steps/s of
@@ -486,44 +487,23 @@ def bench_eval(episodes: int = 50, size: str = "paper") -> list[dict]:
     return records
 
 
-MEMORY_PROBE = """
-import resource, sys, functools, jax, numpy as np
-from cgcivl import bench, sampling
-kind, method, n, ob_dim, act_dim = sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5])
-rng = np.random.default_rng(0)
-raw = {"observations": rng.standard_normal((n, ob_dim), dtype=np.float32), "actions": rng.uniform(-1, 1, (n, act_dim)).astype(np.float32),
-       "terminals": np.zeros(n, np.float32)}
-raw["terminals"][1000::1001] = 1.0
-raw["terminals"][-1] = 1.0
-raw["next_observations"] = np.roll(raw["observations"], -1, axis=0)  # a buffer of its own, as OGBench loads it
-data = sampling.from_ogbench(raw)
-del raw
-if kind == "train":
-    from cgcivl.train import train_chunk
-    hp, agent, spec, state = bench.setup_agent(method, "paper", data)
-    chunk = jax.jit(functools.partial(train_chunk, agent, spec, 5))
-    jax.block_until_ready(chunk(state, jax.random.PRNGKey(0), data))
-print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)
-"""
-
-
 def bench_memory() -> list[dict]:
     """Peak resident memory (MiB) of loading the largest dataset (puzzle-4x6-play: 5,005,000 transitions of
     115 floats, synthetic values), alone and with a paper-size CGCIVL training chunk on it, each in a fresh
     process. Observations and next observations are held separately, as OGBench's non-compact loader does."""
-    import subprocess
-
-    shape = ("5005000", "115", "5")
+    hp = json.dumps(agent_hp("cgcivl", "paper"))
     out = []
     for kind, method in (("load", "-"), ("train", "cgcivl")):
-        proc = subprocess.run([sys.executable, "-c", MEMORY_PROBE, kind, method, *shape], capture_output=True,
-                              text=True, check=True)
+        proc = subprocess.run([sys.executable, str(REPO_ROOT / "benchmarks" / "probe.py"), "memory", "--kind", kind,
+                               "--rows", "5005000", "--ob-dim", "115", "--act-dim", "5", "--hp", hp],
+                              capture_output=True, text=True, check=True)
         out.append({"name": f"peak_rss_{kind}", "method": method, "size": "puzzle-4x6-play shape, paper size",
                     "value": float(proc.stdout.split()[-1]), "unit": "MiB"})
     return out
 
 
 GROUPS = ("matmul", "iqe", "agents", "compare", "arrangement", "profile", "host", "cgcivl", "eval", "generation", "memory")
+NEED_BASELINE = ("compare", "profile")  # without --baseline, `python benchmarks/bench.py` leaves them out
 
 
 def render_markdown(records: list[dict]) -> str:
@@ -543,8 +523,8 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument("--json", action="store_true", help="one JSON record per measurement")
     parser.add_argument("--only", choices=GROUPS, action="append")
-    parser.add_argument("--sizes", nargs="+", default=list(SIZES), choices=list(SIZES))
-    parser.add_argument("--baseline", default=BASELINE, help="the commit `compare` and `profile` measure against")
+    parser.add_argument("--sizes", nargs="+", default=list(SIZE_CONFIGS), choices=list(SIZE_CONFIGS))
+    parser.add_argument("--baseline", help="the commit `compare` and `profile` measure this tree against")
     parser.add_argument("--methods", nargs="+", default=None,
                         help="agents for compare, profile (default: all) and arrangement (default: 4)")
     parser.add_argument("--render", metavar="JSONL", help="print the records of a --json run as markdown tables")
@@ -553,7 +533,10 @@ def main(argv=None) -> int:
         with open(args.render) as f:
             print(render_markdown([json.loads(line) for line in f if line.strip()]))
         return 0
-    groups = args.only or list(GROUPS)
+    groups = args.only or [g for g in GROUPS if g not in NEED_BASELINE or args.baseline]
+    if args.baseline is None and (missing := [g for g in groups if g in NEED_BASELINE]):
+        parser.error(f"--only {' '.join(missing)} measures this tree against a commit: give --baseline COMMIT "
+                     "(BENCHMARKS.md names the commits it compared)")
     machine = {"backend": jax.default_backend(), "devices": [str(d) for d in jax.devices()],
                **io.provenance()["machine"], "versions": io.package_versions()}
     if not args.json:
