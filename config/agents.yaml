@@ -174,7 +174,7 @@ cgcivl:
   # --- open in the paper: chosen once, here, with the reason ---
   expectile: 0.7            # HIQL's expectile (the implementation CGCIVL extends), not GCIVL's 0.9
   subgoal_steps: 25         # HIQL's per-dataset subgoal steps (per_dataset.yaml copies HIQL's overrides)
-  # The next five were chosen together, once, by value accuracy alone (issue 18; REPRODUCTION.md, "CGCIVL's
+  # The next five were chosen together, once, by value accuracy alone (REPRODUCTION.md, "CGCIVL's
   # open choices"): grid candidate cand-d, the lowest Section 3 error of the six that keep every value
   # within the discount floor (config/select.yaml, paper_figs/select/selection.md). No task was evaluated.
   rho: 1.0                  # Eq. 13's alignment weight: as heavy as the TD term (rho 0.1 was less accurate)

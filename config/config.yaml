@@ -1,8 +1,8 @@
 # The default scale: what `snakemake --cores 2 table1` runs on a 2-core CPU machine.
-# Chosen by measurement (issue 10; the arithmetic and every deviation from the paper's protocol are in
+# Chosen by measurement (the arithmetic and every deviation from the paper's protocol are in
 # REPRODUCTION.md, "The default scale"): the six pointmaze datasets at OGBench's full size, 3 seeds, OGBench's
-# per-method and per-dataset hyperparameters with 3/40 of the steps (75k: re-chosen in issue 19 from the
-# measured speed-up, REPRODUCTION.md), an eighth of the batch and networks a quarter as wide and two layers
+# per-method and per-dataset hyperparameters with 3/40 of the steps (75k: chosen from the measured
+# training speed, REPRODUCTION.md), an eighth of the batch and networks a quarter as wide and two layers
 # deep. `table1` on the 2-core machine: see README ("How long it takes").
 name: default
 methods: [gcbc, gcivl, gciql, qrl, crl, hiql, cgcivl]
@@ -29,16 +29,14 @@ eval:
   final_evals: 2          # mean of the evaluations at 80% and 100% of training (60k, 75k; OGBench: 80/90/100%)
 overrides:
   all:
-    train_steps: 75000      # paper: 1M (CGCIVL 2M/3M on three non-pointmaze datasets); 50k before issue 19
+    train_steps: 75000      # paper: 1M (CGCIVL 2M/3M on three non-pointmaze datasets)
     batch_size: 128         # paper: 1024
     value_hidden_dims: [128, 128]   # paper: [512, 512, 512]
     actor_hidden_dims: [128, 128]   # paper: [512, 512, 512]; CGCIVL's [256, 256]
     latent_dim: 128         # QRL's, CRL's and CGCIVL's IQE/contrastive latent; paper: 512
     eval_episodes: 10       # per task; paper: 50
 figures:                  # the paper's figures at this scale
-  # 3 seeds per sweep point (issue 21): with one, every gap in Figs. 4-6 of the first default run sat inside
-  # one Table 1 cell's seed spread. The sweeps' seeds 1 and 2 ran after Table 1's runs (REPRODUCTION.md,
-  # "The current run (issue 21)").
+  # 3 seeds per sweep point: with one, every gap in Figs. 4-6 sat inside one Table 1 cell's seed spread.
   seeds: [0, 1, 2]
   fig1: {method: gcivl, datasets: [pointmaze-large-navigate-v0, pointmaze-large-stitch-v0], alphas: [0.1, 0.5, 0.9, 1.0]}
   fig3: {dataset: pointmaze-giant-stitch-v0, variant: alpha0.7, methods: [gcivl, cgcivl], seed: 0, task: 1}

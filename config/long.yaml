@@ -1,4 +1,4 @@
-# The paper's step count on the row where its claim is sharpest (issue 20): pointmaze-large-stitch-v0 at
+# The paper's step count on the row where its claim is sharpest: pointmaze-large-stitch-v0 at
 # OGBench's full size, CGCIVL against GCIVL, HIQL and QRL, 3 seeds, **1M gradient steps** (the paper's), the
 # default scale's batch and network sizes otherwise, OGBench's and the paper's per-method and per-dataset
 # hyperparameters. A run's number is the mean of its last three evaluations (800k, 900k, 1M: the paper's

@@ -1,4 +1,4 @@
-# CGCIVL's open choices, chosen once by value accuracy (issue 18; REPRODUCTION.md, "CGCIVL's open choices,
+# CGCIVL's open choices, chosen once by value accuracy (REPRODUCTION.md, "CGCIVL's open choices,
 # chosen by value accuracy"): the default scale's sizes and steps, on the two large pointmaze datasets,
 # with a seed Table 1 does not use, and no task evaluation at all (run.evaluate: false), so that nothing
 # here is chosen by success. Each run is scored by the Section 3 value analysis (rule value_analysis; rule selection

@@ -1,5 +1,5 @@
-"""Choosing open settings by value accuracy alone (issue 18; the criterion is declared in REPRODUCTION.md
-before the grid runs, and its numbers live in the config's `selection` block).
+"""Choosing open settings by value accuracy alone (the criterion is declared in REPRODUCTION.md before
+the grid runs, and its numbers live in the config's `selection` block).
 
 Every candidate (a variant) is trained on each selection dataset with task evaluation off and scored by
 the Section 3 analysis (`cgcivl.analysis.pairs`) on the same pairs:
