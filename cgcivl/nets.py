@@ -89,7 +89,7 @@ def apply_on_sets(fn, sets, batched: bool = True, axis: int = -1) -> list:
     """`[fn(*args) for args in sets]`, computed as one call: the sets' arrays concatenated along their batch
     axis (axis 0 of every argument), the output split back along the output's batch `axis`. One forward
     instead of one per set: fewer, larger ops (what pays where a step is bound by per-op overhead; on one
-    CPU core at the default size it is bound by matmul FLOPs instead, BENCHMARKS.md "Issue 19"). Every
+    CPU core at the default size it is bound by matmul FLOPs instead, BENCHMARKS.md, "The default size, side by side"). Every
     row of a batched forward shares its backward pass, so a set whose output no loss reads belongs in a
     gradient-free call. `batched=False` calls `fn` once per set (the plain formulation; the tests check
     that both give the same losses and gradients)."""

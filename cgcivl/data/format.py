@@ -89,16 +89,23 @@ def validate_arrays(arrays, source: str, num_episodes: int | None = None,
         fail(f"actions have shape {arrays['actions'].shape[1:]}, the env's is ({act_dim},)")
 
 
-def validate_file(path, **expect) -> None:
+def read_arrays(path) -> dict[str, np.ndarray]:
+    """A dataset file's arrays; a DatasetError naming the file where it is missing or unreadable."""
     path = Path(path)
     if not path.exists():
         raise DatasetError(f"{path}: file does not exist")
     try:
         with np.load(path) as f:
-            arrays = {k: f[k] for k in f.files}
+            return {k: f[k] for k in f.files}
     except Exception as err:  # a truncated zip raises many kinds of errors
         raise DatasetError(f"{path}: cannot be read as .npz ({err})") from err
+
+
+def validate_file(path, **expect) -> dict[str, np.ndarray]:
+    """`path`'s arrays, once validated (validate_arrays)."""
+    arrays = read_arrays(path)
     validate_arrays(arrays, source=str(path), **expect)
+    return arrays
 
 
 def sidecar_path(path) -> Path:

@@ -130,9 +130,8 @@ def use_official(protocol: dict, files: tuple[Path, Path], train_path) -> dict:
     env = eval_env(protocol["dataset"])
     out, checks = {}, {}
     for split, src, dst in (("train", files[0], train_path), ("val", files[1], fmt.val_path(train_path))):
-        fmt.validate_file(src, **fmt.expectations(full, env, split))
-        with np.load(src) as f:
-            checks[split] = checked({k: f[k] for k in f.files}, full, env, split, src, None)
+        arrays = fmt.validate_file(src, **fmt.expectations(full, env, split))
+        checks[split] = checked(arrays, full, env, split, src, None)
         with io.atomic_path(dst) as tmp:
             shutil.copyfile(src, tmp)
         out[dst.name] = {"source_file": str(src), "sha256": io.sha256(dst)}

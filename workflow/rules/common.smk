@@ -165,11 +165,15 @@ def expert_record(kind):
     return committed_expert(kind) if RUN_ROWS else f"{RESULTS}/experts/{kind}/expert.json"
 
 
+def expert_train_hp(kind):
+    """An expert's training settings: without the gate's, so that changing the check retrains nothing."""
+    return {k: v for k, v in C.expert_hp(config, kind).items() if k != "gate"}
+
+
 def expert_stands(kind):
     """Whether the committed record of an expert was trained with the settings the config now gives it."""
     committed = Path(committed_expert(kind))
-    trained_with = {k: v for k, v in C.expert_hp(config, kind).items() if k != "gate"}
-    return committed.exists() and json.loads(committed.read_text()).get("hyperparameters") == trained_with
+    return committed.exists() and json.loads(committed.read_text()).get("hyperparameters") == expert_train_hp(kind)
 
 
 def expert_record_input(w):

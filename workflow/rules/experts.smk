@@ -8,8 +8,7 @@ rule expert:
         curve=f"{RESULTS}/experts/{{kind}}/curve.parquet",
         record=f"{RESULTS}/experts/{{kind}}/expert.json",
     params:
-        # Without the gate's settings: changing the check must not retrain the expert.
-        hp=lambda w: {k: v for k, v in C.expert_hp(config, w.kind).items() if k != "gate"},
+        hp=lambda w: expert_train_hp(w.kind),
     threads: 1
     resources:
         mem_mb=8000,
