@@ -1,8 +1,6 @@
 # cgcivl: dataset generation -> training per cell -> evaluation -> Parquet -> Table 1.
 #   snakemake --cores 2 table1                                   (default scale, config/config.yaml)
 #   snakemake --cores 2 table1 --configfile config/smoke.yaml    (CI scale, minutes)
-import functools
-import json
 import sys
 from pathlib import Path
 
@@ -22,7 +20,7 @@ if not workflow.overwrite_configfiles:
 validate(config, str(Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml"))
 
 from cgcivl import config as C  # noqa: E402
-from cgcivl.report.provenance import rows_stand_for_run  # noqa: E402
+from cgcivl import records as R  # noqa: E402
 
 try:
     C.check_semantics(config)
@@ -60,9 +58,6 @@ rule all:
         f"{FIGS}/provenance.json",
         f"{FIGS}/reproduction_tables.md",
         [f"{FIGS}/section3.md"] if C.report_cells(config) else [],
-        # committed run records (report.run_rows); a function, as the helpers are included below
-        records=lambda w: [run_record(c) for c in CELLS] + [analysis_record(c) for c in C.report_cells(config)]
-        if RUN_ROWS else [],
 
 
 # `snakemake --lint` reports two kinds of item, each left on purpose (tests/test_workflow.py fails on any other):

@@ -4,9 +4,9 @@ eval.parquet holds one row per (step, task, episode) with columns method, datase
 task_id, episode, success (0/1), episode_length; the run's metadata (hyperparameters, config hash, versions,
 commit) is in the file's schema metadata. See results/README.md.
 
-A config with `report.run_rows` commits each finished run's tidy rows (`report.provenance.write_run_rows`:
-its success at every evaluation step and its final success) and its reports read those rows, which outlive
-results/ and the machine. `load_curves` and `load_finals` read either kind of file, by its suffix.
+A run's committed rows (cgcivl.records: its success at every evaluation step and its final success) stand in
+for its eval.parquet once results/ is gone; `load_curves` and `load_finals` read either kind of file, by its
+suffix.
 """
 from __future__ import annotations
 
@@ -79,7 +79,7 @@ def read_run_rows(path) -> pd.DataFrame:
     rows = pd.read_csv(path)
     missing = [c for c in ROW_COLUMNS if c not in rows.columns]
     if missing:
-        raise ValueError(f"{path}: not a run's rows (rule run_rows): missing columns {missing}")
+        raise ValueError(f"{path}: not a run's rows (cgcivl.records): missing columns {missing}")
     if len(rows.drop_duplicates(RUN_KEYS)) != 1 or rows["step"].duplicated().any():
         raise ValueError(f"{path}: a run's rows hold one run with one row per evaluation step")
     return rows.sort_values("step", ignore_index=True)

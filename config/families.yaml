@@ -39,5 +39,4 @@ overrides:
 figures:
   curves: {datasets: [antmaze-large-stitch-v0, cube-single-play-v0, scene-play-v0, puzzle-3x3-play-v0]}
 report:
-  run_rows: true          # each finished run's rows, run.json, the datasets' sidecars and the expert's record
-                          # committed under paper_figs/families/
+  records: true           # reports read the committed records under paper_figs/families/ (cgcivl.records)

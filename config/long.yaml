@@ -37,4 +37,4 @@ figures:
 analysis:
   report_seeds: [0]       # Section 3's value analysis of each method's seed-0 run at 1M steps
 report:
-  run_rows: true          # paper_figs/long/runs/...: each run's tidy rows, committed as it finishes
+  records: true           # reports read the committed records under paper_figs/long/ (cgcivl.records)

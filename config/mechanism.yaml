@@ -44,4 +44,4 @@ exact:                      # the exact small problem (rule exact_problem): ever
   steps: 6000
   seeds: [0, 1, 2]
 report:
-  run_rows: true            # each finished run's rows, run.json and value analysis committed under paper_figs/mechanism/
+  records: true             # reports read the committed records under paper_figs/mechanism/ (cgcivl.records)

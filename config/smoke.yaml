@@ -50,5 +50,3 @@ experts:                  # smoke-sized experts, so that a smoke dataset of any 
     actor_hidden_dims: [32, 32]
     critic_hidden_dims: [32, 32]
     gate: {directions: 2, steps: 20, smoke: true}
-report:
-  run_rows: true          # one CSV per run under paper_figs/smoke/runs/ (as config/long.yaml commits them)

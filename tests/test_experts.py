@@ -96,22 +96,13 @@ def test_gate_rejects_an_expert_that_does_not_walk(tiny_expert, tmp_path):
     assert json.loads((tmp_path / "gate.json").read_text())["smoke"] is True
 
 
-def test_expert_record_holds_record_gate_and_curve_and_is_kept_where_it_stands(tiny_expert, tmp_path):
-    from cgcivl.report.provenance import keep_or_write_expert_record
-
+def test_expert_record_holds_record_gate_and_curve(tiny_expert):
     kind, out, record = tiny_expert
-    out_json = tmp_path / f"{kind}.json"
-    with pytest.raises(FileNotFoundError, match="no committed expert record"):
-        keep_or_write_expert_record(None, out_json)
-    keep_or_write_expert_record(out, out_json)
-    committed = json.loads(out_json.read_text())
+    committed = json.loads(json.dumps(sac.expert_record(out)))  # what cgcivl.records exports, as JSON
     assert committed["hyperparameters"] == record["hyperparameters"] and committed["wall_time_s"] > 0
     assert [row["step"] for row in committed["curve"]] == [40, 80, 120]
     assert committed["gate"] == (json.loads((out / "gate.json").read_text()) if (out / "gate.json").exists()
                                  else None)
-    before = out_json.read_bytes()
-    keep_or_write_expert_record(None, out_json)  # the committed record stands: kept as it is
-    assert out_json.read_bytes() == before
 
 
 class _Walker:

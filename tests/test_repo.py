@@ -89,7 +89,7 @@ def test_the_json_path_detector_finds_absolute_paths_only():
 
 
 def test_no_tracked_json_records_an_absolute_path():
-    """Committed run records and provenance: every path in them is relative (rule run_json's copies)."""
+    """Committed run records and provenance: every path in them is relative (cgcivl.records exports run.json so)."""
     offenders = {}
     for mode, path in tracked_entries():
         if mode != "120000" and path.endswith(".json") and (REPO / path).is_file():

@@ -6,7 +6,8 @@ import pandas as pd
 import pytest
 
 from cgcivl import io
-from cgcivl.report.provenance import write_provenance, write_run_rows
+from cgcivl.records import write_run_rows
+from cgcivl.report.provenance import write_provenance
 from cgcivl.report.table1 import default_runs, table1_frame, write_table1
 from cgcivl.results import final_success, learning_curves, load_curves, load_evals, load_finals
 
@@ -164,7 +165,7 @@ def test_reports_read_committed_rows_as_they_read_the_parquet(tmp_path):
     from_parquet = write_table1(default_runs(evals, 2), out_prefix=tmp_path / "b" / "table1", title="t")
     pd.testing.assert_frame_equal(from_rows, from_parquet, atol=1e-4)
     assert (tmp_path / "a" / "table1.md").read_text() == (tmp_path / "b" / "table1.md").read_text()
-    for path, out in zip(evals, rows):  # rule run_json: the run's record beside its rows
+    for path, out in zip(evals, rows):  # the run's record beside its rows, as cgcivl.records exports it
         out.with_suffix(".json").write_text(path.with_name("run.json").read_text())
     write_provenance(rows, final_evals=2, config={"name": "x"}, out_dir=tmp_path / "p-rows")
     write_provenance(evals, final_evals=2, config={"name": "x"}, out_dir=tmp_path / "p-parquet")
@@ -173,57 +174,6 @@ def test_reports_read_committed_rows_as_they_read_the_parquet(tmp_path):
     # rows written with another number of final evaluations do not pass for this config's finals
     with pytest.raises(ValueError, match="another eval.final_evals"):
         load_finals(rows[:1], 3)
-
-
-def test_committed_rows_stand_for_their_run_only_while_it_is_absent_and_its_config_unchanged(tmp_path):
-    from cgcivl.report.provenance import rows_stand_for_run
-
-    path = with_run_record(synthetic_run(tmp_path / "runs", "qrl", "pointmaze-large-stitch-v0", 0, {10: [1] * 5}),
-                           "abc", 5.0)
-    rows = tmp_path / "rows" / "seed0.csv"
-    assert not rows_stand_for_run(rows, path, "h")  # no rows
-    write_run_rows(path, final_evals=1, out=rows)
-    assert not rows_stand_for_run(rows, path, "h")  # the run is here: its rows are written from it afresh
-    path.unlink()
-    assert rows_stand_for_run(rows, path, "h")
-    assert not rows_stand_for_run(rows, path, "other")  # made with other hyperparameters: stale
-    # Where they stand, rules run_rows and run_json (should Snakemake run them) check them and leave them as
-    # they are: their shell commands, which pass a rule's absent input as an empty value.
-    from cgcivl.report.provenance import main as record
-    before = rows.read_bytes()
-    assert record(["keep-rows", str(rows), "--final-evals", "1", "--eval="]) == 0
-    assert rows.read_bytes() == before
-    assert record(["keep-copy", str(tmp_path / "copy.csv"), f"--source={rows}", "--run-record-of="]) == 0
-    assert (tmp_path / "copy.csv").read_bytes() == before
-    with pytest.raises(FileNotFoundError, match="no committed copy"):
-        record(["keep-copy", str(tmp_path / "absent.json"), "--source="])
-
-
-def test_a_committed_run_record_names_its_dataset_within_the_checkout_not_on_this_machine(tmp_path):
-    """Rule run_json's copy of a run.json goes into git: the absolute dataset path the run recorded
-    (this machine's directories) becomes one relative to the checkout, or the file's name outside it."""
-    from cgcivl.report.provenance import main as record
-    from cgcivl.report.provenance import portable_record
-
-    root = tmp_path / "checkout"
-    inside = root / "results" / "default" / "datasets" / "pointmaze-large-navigate-v0.npz"
-    run = {"cell": {"seed": 0}, "dataset_path": str(inside), "wall_time_s": 1.5}
-    assert portable_record(run, root) == {**run, "dataset_path": "results/default/datasets/pointmaze-large-navigate-v0.npz"}
-    assert portable_record(run, root)["cell"] is run["cell"] and run["dataset_path"] == str(inside)  # not mutated
-    elsewhere = {**run, "dataset_path": str(tmp_path / "scratch" / "d.npz")}
-    assert portable_record(elsewhere, root)["dataset_path"] == "d.npz"
-    relative = {**run, "dataset_path": "results/x.npz"}
-    assert portable_record(relative, root) == relative
-    # the rule's shell command: the copy is the same record, but for that one path
-    root.mkdir()
-    source = tmp_path / "run.json"
-    io.save_json(source, run)
-    out = root / "paper_figs" / "seed0.json"
-    assert record(["keep-copy", str(out), f"--source={source}", f"--run-record-of={root}"]) == 0
-    copy = json.loads(out.read_text())
-    assert copy.pop("dataset_path") == "results/default/datasets/pointmaze-large-navigate-v0.npz"
-    assert str(tmp_path) not in out.read_text()
-    assert copy == {k: v for k, v in run.items() if k != "dataset_path"}
 
 
 def test_provenance_refuses_an_unfinished_run(tmp_path):

@@ -65,147 +65,114 @@ def test_dry_run_with_every_config(workdir, configfile):
         assert re.search(r"^train\s+42$", one_seed, re.M)  # 7 methods x 6 pointmaze datasets x 1 seed
 
 
-def test_long_scale_plans_its_row_curves_value_analysis_and_per_run_rows(workdir):
+def test_long_scale_plans_its_row_curves_and_value_analysis(workdir):
     out = snakemake(workdir, "-n", "--cores", "2", "all", "--configfile", "config/long.yaml").stdout
-    for job, count in (("train", 12), ("run_rows", 12), ("curves", 1), ("value_analysis", 4), ("analysis_rows", 4), ("run_json", 12),
-                       ("section3_report", 1), ("table1", 1), ("reproduction", 1)):
+    for job, count in (("train", 12), ("curves", 1), ("value_analysis", 4), ("section3_report", 1), ("table1", 1),
+                       ("reproduction", 1)):
         assert re.search(rf"^{job}\s+{count}$", out, re.M), job
-    assert "paper_figs/long/runs/cgcivl/pointmaze-large-stitch-v0/default/seed2.csv" in out
+    assert "results/long/runs/cgcivl/pointmaze-large-stitch-v0/default/seed2/eval.parquet" in out
 
 
-def test_families_scale_plans_the_expert_four_datasets_and_commits_their_records(workdir):
+def test_families_scale_plans_the_expert_and_four_datasets(workdir):
     out = snakemake(workdir, "-n", "--cores", "2", "all", "--configfile", "config/families.yaml").stdout
-    for job, count in (("expert", 1), ("expert_gate", 1), ("expert_record", 1), ("dataset", 4),
-                       ("dataset_record", 4), ("train", 84), ("run_rows", 84), ("curves", 1), ("reproduction", 1)):
+    for job, count in (("expert", 1), ("expert_gate", 1), ("dataset", 4), ("train", 84), ("curves", 1),
+                       ("reproduction", 1)):
         assert re.search(rf"^{job}\s+{count}$", out, re.M), job
     reads = re.search(r"^rule reproduction:\n    input: (.*)$", out, re.M).group(1).split(", ")
-    assert "paper_figs/families/experts/ant.json" in reads  # the committed expert record, not results/
+    assert "results/families/experts/ant/expert.json" in reads  # no committed record here: the expert's own
 
 
-def test_run_records_overlay_makes_the_default_run_commit_its_records_and_keeps_the_rest(workdir):
-    # How our own default run outlives a machine session; a user's default run writes no records.
-    one_seed = ["-n", "--cores", "2", "--config", "restrict={seeds: [0]}", "--configfile", "config/config.yaml"]
-    plain = snakemake(workdir, *one_seed, "--", "reproduction").stdout
-    overlaid = snakemake(workdir, *one_seed, "config/run-records.yaml", "--", "reproduction").stdout
-    assert re.search(r"^train\s+70$", plain, re.M) and not re.search(r"^run_(rows|json)\s", plain, re.M)
-    for job in ("train", "run_rows", "run_json"):  # 42 Table 1 runs and 32 sweep points (4 are Table 1's), 1 seed
-        assert re.search(rf"^{job}\s+70$", overlaid, re.M), job
-    for out in (plain, overlaid):  # the default's report.previous survives the overlay's report key
-        assert "paper_figs/default/before-fix/table1.csv" in out
+def dry_run_jobs(root, *args) -> dict[str, int]:
+    """The job counts of a dry run."""
+    out = snakemake(root, "-n", "--cores", "2", *args).stdout
+    return {m.group(1): int(m.group(2)) for m in re.finditer(r"^(\w+)\s+(\d+)$", out, re.M)} | {"_out": out}
 
 
-def test_committed_run_rows_stand_for_runs_no_longer_here(tmp_path):
-    # A long config's finished runs are committed as rows (results/ does not outlive the machine): the row
-    # and figure read them and train only the runs without rows, or with rows of other hyperparameters.
+def test_committed_records_stand_for_runs_datasets_and_experts_no_longer_here(tmp_path):
+    """A config with report.records renders from the records `python -m cgcivl.records export` commits: a
+    run, dataset or expert with standing records is not trained or collected again; one whose records were
+    made under other settings (or that has none) is, and its stale records are read by nothing."""
     from cgcivl import config as C
+    from cgcivl.records import Records
 
     root = copy_tracked(tmp_path / "clone")
     cfg = C.load(REPO / "config" / "long.yaml")
+    records = Records(cfg, root=root)
     dataset = "pointmaze-large-stitch-v0"
     for method, seed, config_hash in (("gcivl", 0, None), ("gcivl", 1, None), ("qrl", 0, "stale")):
         cell = C.Cell(method, dataset, "default", seed)
         rows = pd.DataFrame({"method": method, "dataset": dataset, "variant": "default", "seed": seed,
                              "step": [800_000, 900_000, 1_000_000], "success_at_step": [10.0, 20.0, 30.0],
                              "success": 20.0, "config_hash": config_hash or C.config_hash(C.resolve(cfg, cell))})
-        path = root / "paper_figs" / "long" / f"{cell.run_dir}.csv"
-        path.parent.mkdir(parents=True, exist_ok=True)
-        rows.to_csv(path, index=False)
+        records.committed_rows(cell).parent.mkdir(parents=True, exist_ok=True)
+        rows.to_csv(records.committed_rows(cell), index=False)
+        records.committed_run_json(cell).write_text("{}")  # exported beside the rows; rule provenance reads it
+        if seed == 0:  # a report seed: its value analysis is read too (without it, its run is trained for it)
+            records.committed_analysis(cell).parent.mkdir(parents=True, exist_ok=True)
+            records.committed_analysis(cell).write_text("a committed analysis")
+    protocol = C.dataset_protocol(cfg, dataset, "results/long")
+    io_json = records.committed_sidecar(dataset)
+    io_json.parent.mkdir(parents=True)
+    io_json.write_text(json.dumps({"protocol": protocol, "wall_time_s": 1.0}))
+    for path in records.figs.rglob("*.*"):
         os.utime(path, (0, 0))  # older than the workflow's files, as a checkout may leave them
-    # Stale rows stop the workflow, named: Snakemake would keep a file that exists and report its numbers.
-    stale = snakemake(root, "-n", "--cores", "2", "table1", "--configfile", "config/long.yaml", check=False)
-    assert stale.returncode != 0
-    assert "committed records do not stand" in stale.stderr
-    assert "paper_figs/long/runs/qrl/pointmaze-large-stitch-v0/default/seed0.csv" in stale.stderr
-    (root / "paper_figs" / "long" / "runs" / "qrl" / dataset / "default" / "seed0.csv").unlink()  # as told
-    out = snakemake(root, "-n", "--cores", "2", "table1", "curves", "--configfile", "config/long.yaml").stdout
-    assert re.search(r"^train\s+10$", out, re.M) and re.search(r"^run_rows\s+10$", out, re.M)
-    assert "runs/gcivl/pointmaze-large-stitch-v0/default/seed0/" not in out
-    assert "runs/qrl/pointmaze-large-stitch-v0/default/seed0/eval.parquet" in out  # its rows deleted: trained
+    jobs = dry_run_jobs(root, "table1", "curves", "reproduction", "--configfile", "config/long.yaml")
+    assert jobs["train"] == 10  # the two standing runs are not trained
+    assert "runs/gcivl/pointmaze-large-stitch-v0/default/seed0/" not in jobs["_out"]
+    assert "results/long/runs/qrl/pointmaze-large-stitch-v0/default/seed0/eval.parquet" in jobs["_out"]  # stale
+    reads = re.search(r"^rule reproduction:\n    input: (.*)$", jobs["_out"], re.M).group(1).split(", ")
+    assert str(io_json.relative_to(root)) in reads  # the standing sidecar, not results/
+    # The dataset is collected for the ten runs to train: its sidecar under results/ is made then, and read.
+    assert jobs["dataset"] == 1
+    check = subprocess.run([sys.executable, "-m", "cgcivl.records", "check", "--configfile", "config/long.yaml"],
+                           cwd=root, capture_output=True, text=True)
+    assert check.returncode == 1 and "12 runs: 2 with standing records, 9 without, 1 stale" in check.stdout
+    assert "stale: qrl/pointmaze-large-stitch-v0/default/seed0" in check.stdout
+    # Another protocol: the sidecar stands for nothing (the dataset's own is read, after its collection).
+    io_json.write_text(json.dumps({"protocol": {**protocol, "seed": protocol["seed"] + 1}}))
+    reads = re.search(r"^rule reproduction:\n    input: (.*)$",
+                      dry_run_jobs(root, "reproduction", "--configfile", "config/long.yaml")["_out"], re.M)
+    assert f"results/long/datasets/{dataset}.npz.json" in reads.group(1).split(", ")
 
 
-def test_committed_value_maps_stand_for_fig3s_runs_no_longer_here(tmp_path):
-    # Fig. 3's value maps need the runs' parameters, which do not outlive the machine: with the records
-    # overlay each map is committed (rule value_map_rows), and while its run's rows stand fig3 reads the map.
+def test_committed_value_maps_and_expert_records_stand_while_their_run_or_settings_do(tmp_path):
+    # Fig. 3's value maps need the runs' parameters, which do not outlive the machine: a run whose rows and
+    # map are committed is not trained for fig3; one with rows but no map is. The records overlay turns this on.
     from cgcivl import config as C
+    from cgcivl.records import Records, expert_train_hp
 
     root = copy_tracked(tmp_path / "clone")
     cfg = C.load(REPO / "config" / "config.yaml")
+    records = Records(cfg, root=root)
     task = C.figure_spec(cfg, "fig3")["task"]
-    standing, unmapped = C.figure_runs(cfg, "fig3")
-    figs = root / "paper_figs" / "default"
-    for cell in (standing, unmapped):
-        rows = figs / f"{cell.run_dir}.csv"
-        rows.parent.mkdir(parents=True, exist_ok=True)
-        rows.write_text(pd.DataFrame({"config_hash": [C.config_hash(C.resolve(cfg, cell))]}).to_csv(index=False))
-    value_map = figs / "value_maps" / standing.method / standing.dataset / standing.variant / f"seed{standing.seed}"
-    value_map.mkdir(parents=True)
-    (value_map / f"task{task}.parquet").write_text("a committed map")
-    for path in figs.rglob("*.*"):
-        os.utime(path, (0, 0))  # older than the workflow's files, as a checkout may leave them
-    overlay = ["--configfile", "config/config.yaml", "config/run-records.yaml"]
-    out = snakemake(root, "-n", "--cores", "2", "fig3", *overlay).stdout
-    assert re.search(r"^train\s+1$", out, re.M) and re.search(r"^value_map_rows\s+1$", out, re.M)
-    assert f"{standing.run_dir}/params.msgpack" not in out  # its committed map stands: not trained again
-    assert f"{unmapped.run_dir}/params.msgpack" in out
-    plain = snakemake(root, "-n", "--cores", "2", "fig3", "--configfile", "config/config.yaml").stdout
-    assert re.search(r"^train\s+2$", plain, re.M) and not re.search(r"^value_map_rows\s", plain, re.M)
-    # A copy without its rows no longer stands for anything: the workflow stops and names it.
-    (figs / f"{standing.run_dir}.csv").unlink()
-    orphan = snakemake(root, "-n", "--cores", "2", "fig3", *overlay, check=False)
-    assert orphan.returncode != 0 and f"{standing.method}/{standing.dataset}/{standing.variant}" in orphan.stderr
+    mapped, unmapped = C.figure_runs(cfg, "fig3")
+    for cell in (mapped, unmapped):
+        records.committed_rows(cell).parent.mkdir(parents=True, exist_ok=True)
+        records.committed_rows(cell).write_text(
+            pd.DataFrame({"config_hash": [C.config_hash(C.resolve(cfg, cell))]}).to_csv(index=False))
+    records.committed_value_map(mapped, task).parent.mkdir(parents=True)
+    records.committed_value_map(mapped, task).write_text("a committed map")
+    for path in records.figs.rglob("*.*"):
+        os.utime(path, (0, 0))
+    overlaid = dry_run_jobs(root, "fig3", "--configfile", "config/config.yaml", "config/records.yaml")
+    assert overlaid["train"] == 1 and overlaid["value_map"] == 1
+    assert f"{mapped.run_dir}/params.msgpack" not in overlaid["_out"]
+    assert dry_run_jobs(root, "fig3", "--configfile", "config/config.yaml")["train"] == 2  # no overlay: trains
 
+    families = C.load(REPO / "config" / "families.yaml")
+    expert = Records(families, root=root).committed_expert("ant")
+    expert.parent.mkdir(parents=True, exist_ok=True)
+    expert.write_text(json.dumps({"kind": "ant", "hyperparameters": expert_train_hp(families, "ant")}))
+    os.utime(expert, (0, 0))
+    def expert_read():  # what rule reproduction reads of the expert (it is trained for the datasets anyway)
+        out = dry_run_jobs(root, "reproduction", "--configfile", "config/families.yaml")["_out"]
+        reads = re.search(r"^rule reproduction:\n    input: (.*)$", out, re.M).group(1).split(", ")
+        return [path for path in reads if "experts" in path]
 
-def test_committed_dataset_sidecars_stand_for_datasets_no_longer_here(tmp_path):
-    # Rule reproduction's wall-time table reads each dataset's sidecar (its collection time). With the records
-    # overlay it reads a committed copy (rule dataset_record), so a report of committed runs collects none of
-    # their datasets again for it; a copy of another protocol stops the workflow.
-    from cgcivl import config as C
-
-    root = copy_tracked(tmp_path / "clone")
-    cfg = C.load(REPO / "config" / "config.yaml")
-    collected, missing = "pointmaze-medium-navigate-v0", "pointmaze-medium-stitch-v0"
-    record = root / "paper_figs" / "default" / "datasets" / f"{collected}.npz.json"
-    record.parent.mkdir(parents=True)
-    protocol = C.dataset_protocol(cfg, collected, "results/default")
-    record.write_text(json.dumps({"protocol": protocol, "wall_time_s": 1.0}))
-    os.utime(record, (0, 0))  # older than the workflow's files, as a checkout may leave them
-    overlay = ["--configfile", "config/config.yaml", "config/run-records.yaml"]
-    standing = snakemake(root, "-n", "--cores", "2", str(record.relative_to(root)), *overlay)
-    assert "Nothing to be done" in standing.stdout + standing.stderr  # its copy stands: nothing collected
-    copied = snakemake(root, "-n", "--cores", "2", f"paper_figs/default/datasets/{missing}.npz.json", *overlay)
-    assert re.search(r"^dataset\s+1$", copied.stdout, re.M) and re.search(r"^dataset_record\s+1$", copied.stdout, re.M)
-    report = snakemake(root, "-n", "--cores", "2", "reproduction", *overlay).stdout
-    assert re.search(r"^dataset_record\s+5$", report, re.M)  # the six datasets' copies: one stands
-    reads = re.search(r"^rule reproduction:\n    input: (.*)$", report, re.M).group(1).split(", ")
-    assert str(record.relative_to(root)) in reads and not any(path.startswith("results/") for path in reads)
-    record.write_text(json.dumps({"protocol": {**protocol, "seed": protocol["seed"] + 1}}))
-    stale = snakemake(root, "-n", "--cores", "2", "reproduction", *overlay, check=False)
-    assert stale.returncode != 0 and str(record.relative_to(root)) in stale.stderr
-
-
-def test_a_committed_expert_record_stands_for_an_expert_no_longer_here(tmp_path):
-    # Rule reproduction's wall-time table reads the expert's record; where the config commits run rows it
-    # reads the committed one (rule expert_record), so rendering committed runs trains no expert, unless the
-    # record was trained with other settings than the config now gives the expert.
-    from cgcivl import config as C
-
-    root = copy_tracked(tmp_path / "clone")
-    cfg = C.load(REPO / "config" / "families.yaml")
-    record = root / "paper_figs" / "families" / "experts" / "ant.json"
-    record.parent.mkdir(parents=True, exist_ok=True)
-    trained_with = {k: v for k, v in C.expert_hp(cfg, "ant").items() if k != "gate"}
-    record.write_text(json.dumps({"kind": "ant", "hyperparameters": trained_with, "wall_time_s": 1.0}))
-    os.utime(record, (0, 0))
-    args = ["-n", "--cores", "2", str(record.relative_to(root)), "--configfile", "config/families.yaml"]
-    standing = snakemake(root, *args)
-    assert "Nothing to be done" in standing.stdout + standing.stderr
-    record.write_text(json.dumps({"kind": "ant", "hyperparameters": {**trained_with, "train_steps": 10}}))
-    stale = snakemake(root, *args, check=False)
-    assert stale.returncode != 0 and str(record.relative_to(root)) in stale.stderr
-    record.unlink()  # as the error says: without the record, the expert trains again
-    retrain = snakemake(root, *args).stdout
-    for job in ("expert", "expert_gate", "expert_record"):
-        assert re.search(rf"^{job}\s+1$", retrain, re.M), job
+    assert expert_read() == [str(expert.relative_to(root))]
+    expert.write_text(json.dumps({"kind": "ant", "hyperparameters": {**expert_train_hp(families, "ant"),
+                                                                     "train_steps": 10}}))
+    assert expert_read() == ["results/families/experts/ant/expert.json"]  # other settings: the one trained now
 
 
 def test_bad_config_stops_before_any_job(workdir):
@@ -230,8 +197,6 @@ def test_smoke_workflow_end_to_end(workdir):
     curves = pd.read_csv(figs / "curves.csv")
     assert set(curves.method) == {"gcbc", "gcivl", "gciql", "qrl", "crl", "hiql", "cgcivl"}
     assert set(curves.step) == {250, 500} and set(curves.variant) == {"default"}
-    one_run = pd.read_csv(figs / "runs" / "qrl" / "pointmaze-medium-stitch-v0" / "default" / "seed1.csv")
-    assert one_run.step.tolist() == [250, 500] and one_run.success.nunique() == 1
     iqm = pd.read_csv(figs / "table1_iqm.csv")
     assert (iqm.n_runs == 4).all() and iqm.iqm.between(0, 100).all()
     table = pd.read_csv(figs / "table1.csv")
@@ -305,6 +270,20 @@ def test_smoke_workflow_end_to_end(workdir):
     rerun = json.loads((run_dir / "run.json").read_text())
     assert (rerun["finished"], rerun["wall_time_s"]) != finished  # it did train again
     assert ((run_dir / "eval.parquet").read_bytes(), (run_dir / "train.parquet").read_bytes()) == first
+
+    # The runs' records exported, then results/ gone: Table 1 renders from the records, the same table.
+    exported = subprocess.run([sys.executable, "-m", "cgcivl.records", "export", "--configfile", "config/smoke.yaml"],
+                              cwd=workdir, capture_output=True, text=True)
+    assert exported.returncode == 0, exported.stderr
+    one_run = pd.read_csv(figs / "runs" / "qrl" / "pointmaze-medium-stitch-v0" / "default" / "seed1.csv")
+    assert one_run.step.tolist() == [250, 500] and one_run.success.nunique() == 1
+    before = (figs / "table1.csv").read_bytes()
+    (workdir / "results" / "smoke" / "runs").rename(workdir / "results" / "smoke" / "runs-gone")
+    rendered = snakemake(workdir, "--cores", "2", "table1", "--forcerun", "table1",
+                         "--configfile", "config/smoke.yaml", "config/records.yaml")
+    log = rendered.stdout + rendered.stderr
+    assert "rule table1" in log and "rule train" not in log and (figs / "table1.csv").read_bytes() == before
+    (workdir / "results" / "smoke" / "runs-gone").rename(workdir / "results" / "smoke" / "runs")
 
 
 def report_items(html_path) -> dict:

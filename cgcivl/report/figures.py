@@ -1,5 +1,5 @@
 """Figures 1, 3, 4, 5 and 6 of the paper, and every method's learning curves (`curves`), rendered only from
-what runs wrote: their eval.parquet, or the rows a config with `report.run_rows` commits from it.
+what runs wrote: their eval.parquet, or the records committed from it (cgcivl.records).
 
 Learning curves are per-run success (%) at every evaluation (tasks weighted equally), drawn as the mean
 over seeds with a shaded 95% bootstrap interval over seeds (seaborn, fixed bootstrap seed). Fig. 1 plots

@@ -5,6 +5,8 @@ each value ranks connected goals above unconnected ones; and the share of advant
 per step the policies read)."""
 from __future__ import annotations
 
+import argparse
+import sys
 from pathlib import Path
 
 import pandas as pd
@@ -78,3 +80,18 @@ def write_section3_report(summary_paths, out_prefix, title: str) -> pd.DataFrame
     with io.atomic_path(out_prefix.with_suffix(".md")) as tmp:
         Path(tmp).write_text(f"# {title}\n\n" + tables_md(frame))
     return frame
+
+
+def main(argv=None) -> int:
+    """Section 3's table of any set of value analyses (rule section3_report renders a config's report seeds)."""
+    parser = argparse.ArgumentParser(description=main.__doc__)
+    parser.add_argument("summaries", nargs="+", help="value analyses (section3.csv, or their committed copies)")
+    parser.add_argument("--out", required=True, help="output prefix: writes <out>.csv and <out>.md")
+    parser.add_argument("--title", required=True)
+    args = parser.parse_args(argv)
+    write_section3_report(args.summaries, Path(args.out), args.title)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -4,7 +4,7 @@ ANALYSIS = config.get("analysis", {})
 
 
 rule pair_truth:
-    priority: RECORD_PRIORITY  # the value analyses wait for it
+    priority: READ_PARAMS_FIRST  # the value analyses wait for it
     input:
         dataset=f"{RESULTS}/datasets/{{dataset}}.npz",
     output:
@@ -25,7 +25,7 @@ rule pair_truth:
 
 
 rule value_analysis:
-    priority: RECORD_PRIORITY  # a run's parameters do not outlive the machine: read them once it is done
+    priority: READ_PARAMS_FIRST
     input:
         run=f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/run.json",
         params=f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/params.msgpack",
@@ -48,7 +48,7 @@ rule selection:
     # Every cell of the config, scored by value accuracy (cgcivl.analysis.selection; criterion in the
     # config's `selection` block, declared in REPRODUCTION.md before the grid ran).
     input:
-        analyses=[analysis_path(cell) for cell in CELLS],
+        analyses=[str(RECORDS.analysis_path(cell)) for cell in CELLS],
         trains=[f"{RESULTS}/{cell.run_dir}/train.parquet" for cell in CELLS],
     output:
         md=f"{FIGS}/selection.md",
@@ -67,32 +67,10 @@ rule selection:
         "../scripts/selection.py"
 
 
-rule analysis_rows:
-    # One run's value analysis, copied where a config that commits run rows (report.run_rows) keeps it: the
-    # analysis needs the run's parameters, which do not outlive the machine; its summary is small.
-    localrule: True  # a copy: on the host, not a cluster job
-    priority: RECORD_PRIORITY
-    input:
-        analysis_rows_input,
-    output:
-        update(f"{FIGS}/analysis/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}.csv"),
-    threads: 1
-    resources:
-        mem_mb=500,
-        runtime=5,
-        gpu=0,
-    params:
-        source=copy_source,
-        record_of="",  # a CSV, copied as it is
-        python=sys.executable,
-    shell:
-        KEEP_COPY
-
-
 rule section3_report:
     # Section 3's value analysis of the Table 1 runs of analysis.report_seeds, as one table.
     input:
-        summaries=[analysis_record(cell) for cell in C.report_cells(config)],
+        summaries=analysis_of(C.report_cells(config)),
     output:
         csv=report_item(f"{FIGS}/section3.csv", "section3", "Value analysis", "Section 3", format="tidy CSV"),
         md=report_item(f"{FIGS}/section3.md", "section3", "Value analysis", "Section 3", format="markdown"),
@@ -149,8 +127,8 @@ rule ablation:
     # Every cell of the config: Section 3 of the policy's value (errors, advantage signs) with each run's
     # success beside, mean over seeds per variant (cgcivl.report.ablation).
     input:
-        analyses=[analysis_record(cell) for cell in CELLS],
-        runs=[run_record(cell) for cell in CELLS],
+        analyses=analysis_of(CELLS),
+        runs=rows_of(CELLS),
     output:
         csv=f"{FIGS}/ablation.csv",
         md=f"{FIGS}/ablation.md",

@@ -7,7 +7,7 @@ rule dataset:
     output:
         train=f"{RESULTS}/datasets/{{dataset}}.npz",
         val=f"{RESULTS}/datasets/{{dataset}}-val.npz",
-        sidecar=dataset_sidecar("{dataset}"),
+        sidecar=f"{RESULTS}/datasets/{{dataset}}.npz.json",
     params:
         protocol=lambda w: C.dataset_protocol(config, w.dataset, RESULTS),
         progress=config["run"]["progress"],

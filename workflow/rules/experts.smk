@@ -8,7 +8,7 @@ rule expert:
         curve=f"{RESULTS}/experts/{{kind}}/curve.parquet",
         record=f"{RESULTS}/experts/{{kind}}/expert.json",
     params:
-        hp=lambda w: expert_train_hp(w.kind),
+        hp=lambda w: R.expert_train_hp(config, w.kind),
     threads: 1
     resources:
         mem_mb=8000,
@@ -34,23 +34,3 @@ rule expert_gate:
     script:
         "../scripts/expert_gate.py"
 
-
-rule expert_record:
-    # An expert's record with its gate and training curve, one JSON where the config commits run rows: what
-    # rule reproduction and the datasets' readers have of it once results/ is gone (`expert_record_input`).
-    localrule: True  # a copy: on the host, not a cluster job
-    priority: RECORD_PRIORITY
-    input:
-        expert_record_input,
-    output:
-        update(committed_expert("{kind}")),
-    threads: 1
-    resources:
-        mem_mb=500,
-        runtime=5,
-        gpu=0,
-    params:
-        expert_dir=expert_source,
-        python=sys.executable,
-    shell:
-        "{params.python:q} -m cgcivl.report.provenance keep-expert {output:q} --expert-dir={params.expert_dir:q}"

@@ -52,7 +52,7 @@ rule curves:
 rule performance_profile:
     # Run-score distributions of Table 1's methods (Agarwal et al., 2021), and the plotted numbers as CSV.
     input:
-        evals=[run_record(cell) for cell in CELLS],
+        evals=rows_of(CELLS),
     output:
         png=report_item(f"{FIGS}/performance_profile.png", "performance_profile", "Figures", "performance profile"),
         pdf=f"{FIGS}/performance_profile.pdf",
@@ -73,7 +73,7 @@ rule performance_profile:
 
 
 rule value_map:
-    priority: RECORD_PRIORITY  # a run's parameters do not outlive the machine: read them once it is done
+    priority: READ_PARAMS_FIRST
     input:
         run=f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/run.json",
         params=f"{RESULTS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/params.msgpack",
@@ -90,31 +90,9 @@ rule value_map:
         "../scripts/value_map.py"
 
 
-rule value_map_rows:
-    # One run's value map, copied where a config that commits run rows (report.run_rows) keeps it, as
-    # analysis_rows copies a value analysis: the map needs the run's parameters; the map itself is small.
-    localrule: True  # a copy: on the host, not a cluster job
-    priority: RECORD_PRIORITY
-    input:
-        value_map_rows_input,
-    output:
-        update(f"{FIGS}/value_maps/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}/task{{task}}.parquet"),
-    threads: 1
-    resources:
-        mem_mb=500,
-        runtime=5,
-        gpu=0,
-    params:
-        source=copy_source,
-        record_of="",  # a Parquet file, copied as it is
-        python=sys.executable,
-    shell:
-        KEEP_COPY
-
-
 rule fig3:
     input:
-        maps=lambda w: [value_map_record(cell, C.figure_spec(config, "fig3")["task"])
+        maps=lambda w: [str(RECORDS.value_map(cell, C.figure_spec(config, "fig3")["task"]))
                         for cell in C.figure_runs(config, "fig3")],
     output:
         **figure_outputs("fig3"),

@@ -1,9 +1,9 @@
-# Reports read only what runs wrote: their Parquet, or the rows committed from it (`run_record`).
+# Reports read only what runs wrote: their Parquet, or the records committed from it (`RECORDS`).
 
 
 rule table1:
     input:
-        evals=[run_record(cell) for cell in CELLS],
+        evals=rows_of(CELLS),
     output:
         md=report_item(f"{FIGS}/table1.md", "table1", "Table 1", "Table 1", format="markdown"),
         csv=report_item(f"{FIGS}/table1.csv", "table1", "Table 1", "Table 1", format="tidy CSV"),
@@ -34,8 +34,8 @@ rule provenance:
     # Every run the tables and figures read (Table 1's cells and the figures'), one row each, and what
     # those runs recorded of themselves: config, commits, package versions, machines, compute time.
     input:
-        evals=[run_record(cell) for cell in REPORTED_CELLS],
-        runs=[run_json_record(cell) for cell in REPORTED_CELLS],
+        evals=rows_of(REPORTED_CELLS),
+        runs=run_json_of(REPORTED_CELLS),
     output:
         runs=report_item(f"{FIGS}/runs.csv", "provenance", "Provenance", "every run", format="CSV"),
         provenance=report_item(f"{FIGS}/provenance.json", "provenance", "Provenance", "what runs recorded",
@@ -52,78 +52,8 @@ rule provenance:
         "../scripts/provenance.py"
 
 
-rule run_rows:
-    # One finished run's tidy rows (its curve, final success, timings, commit, config hash): small enough to
-    # commit as each run of a long config finishes (config report.run_rows), before the whole table exists.
-    # Where the rows are committed and the run is not here, they stand for it (`run_rows_input`).
-    # The committed file is update(): never deleted before the job, which only checks it where it stands.
-    # A shell command, not a script, as a script newer than committed rows (any checkout) re-triggers a rule.
-    localrule: True  # a small CSV: on the host, not a cluster job
-    priority: RECORD_PRIORITY
-    input:
-        unpack(run_rows_input),
-    output:
-        update(f"{FIGS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}.csv"),
-    params:
-        final_evals=config["eval"]["final_evals"],
-        eval=lambda w, input: input.get("eval", ""),
-        python=sys.executable,
-    threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=5,
-        gpu=0,
-    shell:
-        "{params.python:q} -m cgcivl.report.provenance keep-rows {output:q} --final-evals {params.final_evals}"
-        " --eval={params.eval:q}"
-
-
-rule run_json:
-    # One finished run's run.json, copied beside its rows (config report.run_rows): what rule provenance
-    # reads of a run whose results/ are gone. It stands for the run while its rows do (`run_json_input`).
-    localrule: True  # a copy: on the host, not a cluster job
-    priority: RECORD_PRIORITY
-    input:
-        run_json_input,
-    output:
-        update(f"{FIGS}/runs/{{method}}/{{dataset}}/{{variant}}/seed{{seed}}.json"),
-    threads: 1
-    resources:
-        mem_mb=500,
-        runtime=5,
-        gpu=0,
-    params:
-        source=copy_source,
-        record_of=".",  # a run.json: its dataset named within the checkout
-        python=sys.executable,
-    shell:
-        KEEP_COPY
-
-
-rule dataset_record:
-    # A dataset's sidecar (its protocol, files' hashes, collection time) copied where the config commits run
-    # rows: what rule reproduction reads of a dataset whose results/ are gone (`dataset_record_input`).
-    localrule: True  # a copy: on the host, not a cluster job
-    priority: RECORD_PRIORITY
-    input:
-        dataset_record_input,
-    output:
-        update(committed_sidecar("{dataset}")),
-    threads: 1
-    resources:
-        mem_mb=500,
-        runtime=5,
-        gpu=0,
-    params:
-        source=copy_source,
-        record_of="",  # a JSON, copied as it is
-        python=sys.executable,
-    shell:
-        KEEP_COPY
-
-
 SWEEP_FIGURES = [fig for fig in ("fig1", "fig4", "fig5", "fig6") if fig in FIGURE_RULES]
-SWEEP_EVALS = {fig: figure_records(fig) for fig in SWEEP_FIGURES}  # each sweep's runs
+SWEEP_EVALS = {fig: rows_of(C.figure_runs(config, fig)) for fig in SWEEP_FIGURES}  # each sweep's runs
 SWEEP_POINTS = {fig: figure_points(fig) for fig in SWEEP_FIGURES}  # the variant each run stands for
 PREVIOUS = config["report"].get("previous")  # an earlier Table 1 to set beside this one (before/after)
 REPORTED_DATASETS = sorted({cell.dataset for cell in REPORTED_CELLS})
@@ -141,8 +71,8 @@ rule reproduction:
         sweeps=sorted({path for paths in SWEEP_EVALS.values() for path in paths}),
         previous=[PREVIOUS["table1"]] if PREVIOUS else [],
         runs=f"{FIGS}/runs.csv",  # the runs' timings (wall time per phase)
-        sidecars=[sidecar_record(dataset) for dataset in REPORTED_DATASETS],
-        experts=[expert_record(kind) for kind in REPORTED_EXPERTS],
+        sidecars=[str(RECORDS.sidecar(dataset)) for dataset in REPORTED_DATASETS],
+        experts=[str(RECORDS.expert(kind)) for kind in REPORTED_EXPERTS],
     output:
         report_item(f"{FIGS}/reproduction_tables.md", "reproduction", "Reproduction", "the cited tables",
                     format="markdown"),

@@ -283,13 +283,12 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      run_rows:
+      records:
         description: >
-          one tidy CSV per finished Table 1 run, paper_figs/<name>/runs/<method>/<dataset>/<variant>/seed<k>.csv
-          (rule run_rows: its curve, final success, timings, commit and config hash), written as each run
-          finishes, so long runs can be committed one by one, and a copy of each report seed's value analysis
-          (rule analysis_rows); Table 1, the figures and section3_report then read those files, which stand
-          for a run no longer under results/ while their config hash is the cell's (results/README.md)
+          reports read a run's committed records (paper_figs/<name>/runs/..., written by
+          `python -m cgcivl.records export`) in place of its files under results/ where the run is not there
+          and its records stand for it (their config hash is the cell's); a run without standing records is
+          trained (cgcivl/records.py)
         type: boolean
         default: false
       previous:

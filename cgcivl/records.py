@@ -1,0 +1,303 @@
+"""Committed records: the small files a finished run leaves in git, so that its reports render without it.
+
+`results/<name>/` holds what the pipeline's jobs write, and does not outlive the machine they ran on. A
+finished run's small results can be exported into `paper_figs/<name>/` and committed:
+
+    runs/<method>/<dataset>/<variant>/seed<k>.csv      its rows: success at every evaluation step, final
+                                                       success, timings, commit and config hash
+    runs/<method>/<dataset>/<variant>/seed<k>.json     its run.json, the dataset named within the checkout
+    analysis/<method>/<dataset>/<variant>/seed<k>.csv  its Section 3 value analysis
+    value_maps/<method>/<dataset>/<variant>/seed<k>/task<t>.parquet   its Fig. 3 value map
+    datasets/<dataset>.npz.json                        a dataset's sidecar (protocol, file hashes, wall time)
+    experts/<kind>.json                                an expert's record, with its gate and training curve
+
+A config with `report.records: true` (the overlay config/records.yaml) has its reports read a run's
+records in place of its results wherever the run is not under results/ and its records *stand* for it:
+its rows carry the config hash of the hyperparameters the config now gives the cell (a dataset's sidecar:
+the protocol the config gives the dataset; an expert's record: the settings it gives the expert). A run
+without standing records is trained; records that do not stand are left alone and read by nothing.
+
+    python -m cgcivl.records export --configfile F   write the records of the finished work under results/
+    python -m cgcivl.records check --configfile F    which runs have standing records, which are stale
+
+`--method/--dataset/--variant/--seed` pick runs; `--into DIR` keeps records elsewhere (a set of re-runs of
+runs already recorded, say, which must not replace them).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import pandas as pd
+import yaml
+
+from cgcivl import config as C
+from cgcivl import io
+from cgcivl.report.provenance import run_record, runs_frame
+from cgcivl.results import RUN_KEYS, final_successes, load_evals, run_curves
+
+
+@dataclass(frozen=True)
+class Records:
+    """Where one config's results and committed records lie (paths relative to `root`, the checkout), and
+    which of them its reports read."""
+    config: dict
+    root: Path = Path(".")
+    into: Path | None = None  # committed records elsewhere than paper_figs/<name>/ (e.g. a set of re-runs)
+    _hashes: dict = field(default_factory=dict, compare=False, repr=False)  # rows read once per file state
+
+    @property
+    def results(self) -> Path:
+        return self.root / "results" / self.config["name"]
+
+    @property
+    def figs(self) -> Path:
+        return self.into if self.into is not None else self.root / "paper_figs" / self.config["name"]
+
+    @property
+    def enabled(self) -> bool:
+        return bool(self.config["report"].get("records", False))
+
+    # What the jobs write, under results/<name>/.
+    def eval_path(self, cell: C.Cell) -> Path:
+        return self.results / cell.run_dir / "eval.parquet"
+
+    def run_json_path(self, cell: C.Cell) -> Path:
+        return self.results / cell.run_dir / "run.json"
+
+    def analysis_path(self, cell: C.Cell) -> Path:
+        return self.results / "analysis" / _cell_dir(cell) / "section3.csv"
+
+    def value_map_path(self, cell: C.Cell, task) -> Path:
+        return self.results / "value_maps" / _cell_dir(cell) / f"task{task}.parquet"
+
+    def sidecar_path(self, dataset: str) -> Path:
+        return self.results / "datasets" / f"{dataset}.npz.json"
+
+    def expert_dir(self, kind: str) -> Path:
+        return self.results / "experts" / kind
+
+    # What is committed, under paper_figs/<name>/.
+    def committed_rows(self, cell: C.Cell) -> Path:
+        return self.figs / f"{cell.run_dir}.csv"
+
+    def committed_run_json(self, cell: C.Cell) -> Path:
+        return self.figs / f"{cell.run_dir}.json"
+
+    def committed_analysis(self, cell: C.Cell) -> Path:
+        return self.figs / "analysis" / f"{_cell_dir(cell)}.csv"
+
+    def committed_value_map(self, cell: C.Cell, task) -> Path:
+        return self.figs / "value_maps" / _cell_dir(cell) / f"task{task}.parquet"
+
+    def committed_sidecar(self, dataset: str) -> Path:
+        return self.figs / "datasets" / f"{dataset}.npz.json"
+
+    def committed_expert(self, kind: str) -> Path:
+        return self.figs / "experts" / f"{kind}.json"
+
+    # Whether a record stands for what it records.
+    def stands(self, cell: C.Cell) -> bool:
+        """Whether the cell's committed rows were written under the hyperparameters the config now gives it."""
+        rows = self.committed_rows(cell)
+        if not rows.exists():
+            return False
+        key = (rows, rows.stat().st_mtime_ns)
+        if key not in self._hashes:
+            self._hashes[key] = set(pd.read_csv(rows, usecols=["config_hash"], dtype=str)["config_hash"])
+        return self._hashes[key] == {C.config_hash(C.resolve(self.config, cell))}
+
+    def sidecar_stands(self, dataset: str) -> bool:
+        committed = self.committed_sidecar(dataset)
+        return committed.exists() and (json.loads(committed.read_text()).get("protocol")
+                                       == C.dataset_protocol(self.config, dataset, str(self.results)))
+
+    def expert_stands(self, kind: str) -> bool:
+        committed = self.committed_expert(kind)
+        return committed.exists() and json.loads(committed.read_text()).get("hyperparameters") == expert_train_hp(
+            self.config, kind)
+
+    # What a report reads: the job's file, or the committed record standing in for a run that is not here.
+    def read_from_records(self, cell: C.Cell) -> bool:
+        return self.enabled and not self.eval_path(cell).exists() and self.stands(cell)
+
+    def rows(self, cell: C.Cell) -> Path:
+        return self.committed_rows(cell) if self.read_from_records(cell) else self.eval_path(cell)
+
+    def run_json(self, cell: C.Cell) -> Path:
+        return self._either(cell, self.run_json_path(cell), self.committed_run_json(cell))
+
+    def analysis(self, cell: C.Cell) -> Path:
+        return self._either(cell, self.analysis_path(cell), self.committed_analysis(cell))
+
+    def value_map(self, cell: C.Cell, task) -> Path:
+        return self._either(cell, self.value_map_path(cell, task), self.committed_value_map(cell, task))
+
+    def sidecar(self, dataset: str) -> Path:
+        made = self.sidecar_path(dataset)
+        use = self.enabled and not made.exists() and self.sidecar_stands(dataset)
+        return self.committed_sidecar(dataset) if use else made
+
+    def expert(self, kind: str) -> Path:
+        made = self.expert_dir(kind) / "expert.json"
+        use = self.enabled and not made.exists() and self.expert_stands(kind)
+        return self.committed_expert(kind) if use else made
+
+    def _either(self, cell, made: Path, committed: Path) -> Path:
+        """A run's other records stand in for its files while its rows do (a copy without rows stands for
+        nothing); where the committed copy is missing, the run's own file is made (which trains the run)."""
+        use = not made.exists() and committed.exists() and self.read_from_records(cell)
+        return committed if use else made
+
+
+def _cell_dir(cell: C.Cell) -> str:
+    return f"{cell.method}/{cell.dataset}/{cell.variant}/seed{cell.seed}"
+
+
+def expert_train_hp(cfg: dict, kind: str) -> dict:
+    """An expert's training settings: without the gate's, so that changing the check retrains nothing."""
+    return {k: v for k, v in C.expert_hp(cfg, kind).items() if k != "gate"}
+
+
+def write_run_rows(eval_path, final_evals: int, out) -> pd.DataFrame:
+    """One finished run's tidy rows (its curve, with runs_frame's columns on every row), written atomically."""
+    evals = load_evals([eval_path])
+    summary = runs_frame(final_successes(evals, final_evals), [run_record(eval_path)])
+    curve = run_curves(evals).rename(columns={"success": "success_at_step"})
+    rows = curve.merge(summary, on=RUN_KEYS, how="left", validate="many_to_one")
+    with io.atomic_path(Path(out)) as tmp:
+        rows.to_csv(tmp, index=False, float_format="%.4f")
+    return rows
+
+
+def portable_record(record: dict, root) -> dict:
+    """A run's record as it is committed: its dataset named relative to the checkout `root` (one outside
+    it by its file name) instead of the absolute path of the machine that trained it, which names that
+    machine's directories and means nothing in a clone elsewhere."""
+    path = Path(record["dataset_path"])
+    if not path.is_absolute():
+        return record
+    root = Path(root).resolve()
+    portable = path.relative_to(root) if path.is_relative_to(root) else Path(path.name)
+    return {**record, "dataset_path": portable.as_posix()}
+
+
+def export(records: Records, cells: list[C.Cell], overwrite: bool = False) -> list[Path]:
+    """Write the committed records of every finished run of `cells` under results/ (its rows, run.json,
+    value analysis and value maps), of their datasets' sidecars and of their experts. Records that already
+    stand are kept unless `overwrite`: a run trained again under the same hyperparameters (or a dataset
+    collected again by the same seeded protocol) would otherwise rewrite committed files with new timings.
+    Returns the files written."""
+    written = []
+
+    def write(out: Path, make) -> None:
+        make(out)
+        written.append(out)
+
+    final_evals = records.config["eval"]["final_evals"]
+    for cell in cells:
+        if not (records.eval_path(cell).exists() and records.run_json_path(cell).exists()):
+            continue  # not finished (or not trained here)
+        if records.stands(cell) and not overwrite:
+            continue
+        write(records.committed_rows(cell), lambda out: write_run_rows(records.eval_path(cell), final_evals, out))
+        run = json.loads(records.run_json_path(cell).read_text())
+        write(records.committed_run_json(cell), lambda out: io.save_json(out, portable_record(run, records.root)))
+        if records.analysis_path(cell).exists():
+            write(records.committed_analysis(cell), lambda out: _copy(records.analysis_path(cell), out))
+        for made in sorted(records.value_map_path(cell, "*").parent.glob("task*.parquet")):
+            task = made.stem.removeprefix("task")
+            write(records.committed_value_map(cell, task), lambda out: _copy(made, out))
+    for dataset in sorted({cell.dataset for cell in cells}):
+        made = records.sidecar_path(dataset)
+        if made.exists() and (overwrite or not records.sidecar_stands(dataset)):
+            write(records.committed_sidecar(dataset), lambda out: _copy(made, out))
+    for kind in sorted({C.expert_kind(cell.dataset) for cell in cells} - {None}):
+        made = records.expert_dir(kind)
+        if (made / "gate.json").exists() and (overwrite or not records.expert_stands(kind)):
+            from cgcivl.data.sac import expert_record
+
+            write(records.committed_expert(kind), lambda out: io.save_json(out, expert_record(made)))
+    return written
+
+
+def _copy(source: Path, out: Path) -> None:
+    io.save_bytes(out, source.read_bytes())
+
+
+def check(records: Records, cells: list[C.Cell]) -> dict[str, list[str]]:
+    """Each of `cells` by the state of its committed records: `standing` (its rows stand for it), `stale`
+    (rows written under other hyperparameters than the config now gives it), `missing` (no rows); and
+    `orphans`, committed copies of a run (run.json, analysis, value maps) whose rows do not stand."""
+    out = {"standing": [], "stale": [], "missing": [], "orphans": []}
+    for cell in cells:
+        name = _cell_dir(cell)
+        if records.stands(cell):
+            out["standing"].append(name)
+            continue
+        out["stale" if records.committed_rows(cell).exists() else "missing"].append(name)
+        copies = [records.committed_run_json(cell), records.committed_analysis(cell),
+                  *records.committed_value_map(cell, "*").parent.glob("task*.parquet")]
+        out["orphans"] += [str(p) for p in copies if p.exists()]
+    datasets = sorted({cell.dataset for cell in cells})
+    out["stale"] += [str(records.committed_sidecar(d)) for d in datasets
+                     if records.committed_sidecar(d).exists() and not records.sidecar_stands(d)]
+    kinds = sorted({C.expert_kind(d) for d in datasets} - {None})
+    out["stale"] += [str(records.committed_expert(k)) for k in kinds
+                     if records.committed_expert(k).exists() and not records.expert_stands(k)]
+    return out
+
+
+def merged_config(paths) -> dict:
+    """Config files merged as Snakemake merges several --configfile: each later file key by key into the
+    earlier ones."""
+    def merge(base: dict, over: dict) -> dict:
+        return {**base, **{k: merge(base[k], v) if isinstance(v, dict) and isinstance(base.get(k), dict) else v
+                           for k, v in over.items()}}
+
+    cfg = {}
+    for path in paths:
+        if not Path(path).exists():
+            raise C.ConfigError(f"config file {path} does not exist")
+        cfg = merge(cfg, yaml.safe_load(Path(path).read_text()) or {})
+    return cfg
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description="Export, or check, the committed records of a config's runs.")
+    parser.add_argument("command", choices=["export", "check"])
+    parser.add_argument("--configfile", nargs="+", required=True,
+                        help="the config file, then any overlays, as given to snakemake")
+    for key in ("method", "dataset", "variant"):
+        parser.add_argument(f"--{key}", help=f"only the runs of this {key}")
+    parser.add_argument("--seed", type=int, help="only the runs of this seed")
+    parser.add_argument("--overwrite", action="store_true",
+                        help="export: rewrite records that already stand (a run trained again, on purpose)")
+    parser.add_argument("--into", type=Path,
+                        help="records in this folder instead of paper_figs/<name>/ (e.g. re-runs kept apart)")
+    args = parser.parse_args(argv)
+    try:
+        cfg = C.load(merged_config(args.configfile))
+    except C.ConfigError as err:
+        parser.error(str(err))
+    wanted = {k: getattr(args, k) for k in RUN_KEYS if getattr(args, k) is not None}
+    cells = [cell for cell in C.all_cells(cfg) if all(getattr(cell, k) == v for k, v in wanted.items())]
+    records = Records(cfg, into=args.into)
+    if args.command == "export":
+        written = export(records, cells, args.overwrite)
+        print("\n".join(str(p) for p in written) or "nothing to export: no finished run without standing records")
+        return 0
+    state = check(records, cells)
+    print(f"{len(cells)} runs: {len(state['standing'])} with standing records, {len(state['missing'])} without, "
+          f"{len(state['stale'])} stale records, {len(state['orphans'])} copies without standing rows")
+    for kind in ("stale", "orphans"):
+        for path in state[kind]:
+            print(f"  {kind}: {path}")
+    return 1 if state["stale"] or state["orphans"] else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

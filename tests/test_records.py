@@ -1,0 +1,132 @@
+"""Committed records (cgcivl.records): exported from a finished run, read in its place while they stand."""
+import json
+
+import pandas as pd
+import pytest
+import yaml
+
+from cgcivl import config as C
+from cgcivl import io
+from cgcivl.records import Records, check, export, main, merged_config, portable_record
+from cgcivl.results import load_curves, load_finals
+
+from conftest import REPO
+
+
+def small_config(records=True, edit=lambda cfg: None) -> dict:
+    """The smoke config cut to two QRL runs, reading committed records where `records`."""
+    cfg = yaml.safe_load((REPO / "config" / "smoke.yaml").read_text())
+    cfg.update(name="rec", methods=["qrl"], datasets=["pointmaze-medium-stitch-v0"], seeds=[0, 1],
+               variants=["default"], report={"records": records})
+    cfg.pop("figures")
+    edit(cfg)
+    return C.load(cfg)
+
+
+def finished_run(records: Records, cell: C.Cell, successes=((250, 1), (500, 2))) -> None:
+    """A run's files as rule train and value_analysis leave them: eval.parquet (2 tasks x 2 episodes per
+    evaluation, `successes`: (step, episodes that succeed)), run.json with the cell's config hash and an absolute dataset path, and its analysis."""
+    rows = [dict(method=cell.method, dataset=cell.dataset, variant=cell.variant, seed=cell.seed, step=step,
+                 task_id=task, episode=ep, success=float(ep < won), episode_length=10)
+            for step, won in successes for task in (1, 2) for ep in (0, 1)]
+    io.save_parquet(records.eval_path(cell), pd.DataFrame(rows), {"cell": {"seed": cell.seed}})
+    hp = C.resolve(records.config, cell)
+    dataset = (records.results / "datasets" / f"{cell.dataset}.npz").resolve()
+    io.save_json(records.run_json_path(cell), {
+        "cell": {"method": cell.method, "dataset": cell.dataset, "variant": cell.variant, "seed": cell.seed},
+        "hyperparameters": hp, "config_hash": C.config_hash(hp), "git_commit": "abc", "versions": {"jax": "0"},
+        "machine": {"cpus": 2}, "wall_time_s": 9.0, "compile_time_s": 1.0, "train_time_s": 7.0,
+        "eval_time_s": 1.0, "finished": "2026-01-01T00:00:00", "dataset_path": str(dataset)})
+    io.save_bytes(records.analysis_path(cell), b"pair_class,value\nconnected,1.0\n")
+
+
+def test_export_writes_a_finished_runs_records_and_reports_read_them_once_the_run_is_gone(tmp_path):
+    records = Records(small_config(), root=tmp_path)
+    done, untrained = C.Cell("qrl", "pointmaze-medium-stitch-v0", "default", 0), C.Cell(
+        "qrl", "pointmaze-medium-stitch-v0", "default", 1)
+    finished_run(records, done)
+    io.save_bytes(records.value_map_path(done, 3), b"a value map")
+    io.save_json(records.sidecar_path(done.dataset), {"protocol": C.dataset_protocol(
+        records.config, done.dataset, str(records.results)), "wall_time_s": 3.0})
+    assert records.rows(done) == records.eval_path(done)  # the run is here: reports read its own file
+
+    written = export(records, [done, untrained])
+    assert sorted(p.relative_to(records.figs).as_posix() for p in written) == [
+        "analysis/qrl/pointmaze-medium-stitch-v0/default/seed0.csv",
+        "datasets/pointmaze-medium-stitch-v0.npz.json",
+        "runs/qrl/pointmaze-medium-stitch-v0/default/seed0.csv",
+        "runs/qrl/pointmaze-medium-stitch-v0/default/seed0.json",
+        "value_maps/qrl/pointmaze-medium-stitch-v0/default/seed0/task3.parquet"]
+    committed = json.loads(records.committed_run_json(done).read_text())
+    assert committed["dataset_path"] == "results/rec/datasets/pointmaze-medium-stitch-v0.npz"
+    assert str(tmp_path) not in records.committed_run_json(done).read_text()
+    # The rows read as the Parquet does: the same curve (50%, then 100%), the same final success.
+    rows, evals = records.committed_rows(done), records.eval_path(done)
+    pd.testing.assert_frame_equal(load_curves([rows]), load_curves([evals]), atol=1e-4)
+    assert load_curves([rows]).success.tolist() == pytest.approx([50.0, 100.0])
+    assert records.config["eval"]["final_evals"] == 1 and load_finals([rows], 1).success.tolist() == [100.0]
+    assert export(records, [done]) == []  # standing records are kept: a run trained again changes nothing
+    assert len(export(records, [done], overwrite=True)) == 5
+
+    for path in (records.results / "runs", records.results / "analysis", records.results / "value_maps",
+                 records.results / "datasets"):
+        for made in sorted(path.rglob("*"), reverse=True):
+            made.unlink() if made.is_file() else made.rmdir()
+    assert records.rows(done) == rows and records.run_json(done) == records.committed_run_json(done)
+    assert records.analysis(done) == records.committed_analysis(done)
+    assert records.value_map(done, 3) == records.committed_value_map(done, 3)
+    assert records.value_map(done, 4) == records.value_map_path(done, 4)  # no map committed: made (trained)
+    assert records.sidecar(done.dataset) == records.committed_sidecar(done.dataset)
+    assert records.rows(untrained) == records.eval_path(untrained)  # no records: trained
+    assert check(records, [done, untrained]) == {"standing": ["qrl/pointmaze-medium-stitch-v0/default/seed0"],
+                                                  "stale": [], "missing": ["qrl/pointmaze-medium-stitch-v0/default/seed1"],
+                                                  "orphans": []}
+    # Without report.records the same records are not read: every report reads results/.
+    plain = Records(small_config(records=False), root=tmp_path)
+    assert plain.rows(done) == plain.eval_path(done) and plain.sidecar(done.dataset) == plain.sidecar_path(done.dataset)
+
+
+def test_records_of_other_hyperparameters_or_protocols_stand_for_nothing(tmp_path):
+    records = Records(small_config(), root=tmp_path)
+    cell = C.Cell("qrl", "pointmaze-medium-stitch-v0", "default", 0)
+    finished_run(records, cell)
+    io.save_json(records.sidecar_path(cell.dataset), {"protocol": C.dataset_protocol(
+        records.config, cell.dataset, str(records.results))})
+    export(records, [cell])
+    (records.results / "runs").rename(tmp_path / "gone")
+    records.sidecar_path(cell.dataset).unlink()
+    def edit(cfg):
+        cfg["overrides"]["qrl"] = {"lr": 1e-3}
+        cfg["data"]["seed"] = 7
+
+    changed = small_config(edit=edit)
+    stale = Records(changed, root=tmp_path)
+    assert not stale.stands(cell) and stale.rows(cell) == stale.eval_path(cell)  # trained again
+    assert stale.run_json(cell) == stale.run_json_path(cell) and stale.analysis(cell) == stale.analysis_path(cell)
+    assert stale.sidecar(cell.dataset) == stale.sidecar_path(cell.dataset)  # collected again
+    state = check(stale, [cell])
+    assert state["stale"] == ["qrl/pointmaze-medium-stitch-v0/default/seed0",
+                              str(stale.committed_sidecar(cell.dataset))]
+    assert state["orphans"] == [str(stale.committed_run_json(cell)), str(stale.committed_analysis(cell))]
+    assert export(stale, [cell]) == []  # nothing finished under results/ to export
+
+
+def test_a_committed_run_record_names_its_dataset_within_the_checkout_not_on_this_machine(tmp_path):
+    root = tmp_path / "checkout"
+    inside = root / "results" / "default" / "datasets" / "pointmaze-large-navigate-v0.npz"
+    run = {"cell": {"seed": 0}, "dataset_path": str(inside), "wall_time_s": 1.5}
+    assert portable_record(run, root) == {**run, "dataset_path": "results/default/datasets/pointmaze-large-navigate-v0.npz"}
+    assert portable_record(run, root)["cell"] is run["cell"] and run["dataset_path"] == str(inside)  # not mutated
+    elsewhere = {**run, "dataset_path": str(tmp_path / "scratch" / "d.npz")}
+    assert portable_record(elsewhere, root)["dataset_path"] == "d.npz"
+    relative = {**run, "dataset_path": "results/x.npz"}
+    assert portable_record(relative, root) == relative
+
+
+def test_config_files_merge_as_snakemake_merges_them_and_bad_ones_are_named(tmp_path, capsys):
+    merged = merged_config([REPO / "config" / "config.yaml", REPO / "config" / "records.yaml"])
+    default = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    assert merged["report"] == {**default["report"], "records": True} and merged["name"] == default["name"]
+    with pytest.raises(SystemExit):
+        main(["check", "--configfile", str(tmp_path / "absent.yaml")])
+    assert "absent.yaml does not exist" in capsys.readouterr().err
