@@ -169,10 +169,8 @@ def check_semantics(cfg: dict) -> None:
                     f"overrides.{method}.{key}: not a hyperparameter of {method}; allowed: {allowed}"
                 )
     for kind in sorted(set(needed_experts(cfg)) | set(cfg.get("experts", {}))):  # needed or configured
-        from cgcivl.data import sac
-
         try:
-            sac.check_hp(expert_hp(cfg, kind))
+            check_expert_hp(expert_hp(cfg, kind))
         except ValueError as err:
             raise ConfigError(f"experts.{kind}: {err}") from None
     for name, spec in (cfg.get("named_variants") or {}).items():
@@ -507,6 +505,19 @@ def expert_hp(cfg: dict, kind: str) -> dict:
     hp["gate"].update(over.pop("gate", {}))
     hp.update(over)
     return hp
+
+
+def check_expert_hp(hp: dict) -> None:
+    """An expert's settings that its training loop needs (ValueError naming the setting): whole chunks of
+    env steps, whole updates per chunk, a known critic aggregation."""
+    chunk, every = hp["env_steps_per_chunk"], hp["update_every"]
+    if chunk % every:
+        raise ValueError(f"env_steps_per_chunk {chunk} must be a multiple of update_every {every}")
+    for key in ("log_interval", "train_steps", "seed_steps"):
+        if hp[key] % chunk:
+            raise ValueError(f"{key} {hp[key]} must be a multiple of env_steps_per_chunk {chunk}")
+    if hp["q_aggregation"] not in ("min", "mean"):
+        raise ValueError(f"q_aggregation {hp['q_aggregation']!r}: allowed 'min', 'mean'")
 
 
 # Hyperparameters added after results were recorded, each with the value that reproduces those results (the

@@ -14,6 +14,8 @@ from collections import deque
 import gymnasium
 import numpy as np
 
+from cgcivl.config import expert_kind
+
 STITCH_GOAL_DISTANCE = 4  # cells, OGBench's stitch protocol
 
 
@@ -108,8 +110,6 @@ def collect(protocol: dict, num_episodes: int, low_level_policy=None, progress=N
     expert from `protocol['expert_dir']` unless a `low_level_policy` is given."""
     if protocol["generator"] != "locomaze":
         raise ValueError(f"generator {protocol['generator']!r} is not a locomaze protocol")
-    from cgcivl.config import expert_kind
-
     kind = expert_kind(protocol["env_name"])  # 'antmaze-medium-v0' -> 'ant'; None for point mazes
     if kind is not None and low_level_policy is None:
         if not protocol.get("expert_dir"):

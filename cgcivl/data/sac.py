@@ -35,6 +35,7 @@ import pandas as pd
 from flax import serialization
 
 from cgcivl import io, nets
+from cgcivl.config import check_expert_hp
 from cgcivl.agents import common
 
 # The directional env each expert kind learns in, and how often its wrapper redraws the direction.
@@ -212,7 +213,7 @@ def _seed_env(env, seed: int) -> None:
 def train(kind: str, hp: dict, seed: int, out_dir, log=print) -> dict:
     """Train an expert; write `params.msgpack`, `curve.parquet` (episode returns and losses by step) and
     `expert.json` (settings, dims, provenance) under `out_dir`, each atomically. Returns the record."""
-    check_hp(hp)
+    check_expert_hp(hp)
     out_dir = Path(out_dir)
     env = make_xy_env(kind)
     _seed_env(env, seed)
@@ -273,17 +274,6 @@ def train(kind: str, hp: dict, seed: int, out_dir, log=print) -> dict:
     io.save_parquet(out_dir / "curve.parquet", pd.DataFrame(rows), {"expert": record})
     io.save_json(out_dir / "expert.json", record)
     return record
-
-
-def check_hp(hp: dict) -> None:
-    chunk, every = hp["env_steps_per_chunk"], hp["update_every"]
-    if chunk % every:
-        raise ValueError(f"env_steps_per_chunk {chunk} must be a multiple of update_every {every}")
-    for key in ("log_interval", "train_steps", "seed_steps"):
-        if hp[key] % chunk:
-            raise ValueError(f"{key} {hp[key]} must be a multiple of env_steps_per_chunk {chunk}")
-    if hp["q_aggregation"] not in ("min", "mean"):
-        raise ValueError(f"q_aggregation {hp['q_aggregation']!r}: allowed 'min', 'mean'")
 
 
 def _check_finite(row: dict, step: int) -> None:
