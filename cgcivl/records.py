@@ -117,49 +117,43 @@ class Records:
 
     def expert_stands(self, kind: str) -> bool:
         committed = self.committed_expert(kind)
-        return committed.exists() and json.loads(committed.read_text()).get("hyperparameters") == expert_train_hp(
+        return committed.exists() and json.loads(committed.read_text()).get("hyperparameters") == C.expert_train_hp(
             self.config, kind)
 
     # What a report reads: the job's file, or the committed record standing in for a run that is not here.
-    def read_from_records(self, cell: C.Cell) -> bool:
-        return self.enabled and not self.eval_path(cell).exists() and self.stands(cell)
-
     def rows(self, cell: C.Cell) -> Path:
-        return self.committed_rows(cell) if self.read_from_records(cell) else self.eval_path(cell)
+        return self._pick(self.eval_path(cell), self.committed_rows(cell), lambda: self.stands(cell))
 
     def run_json(self, cell: C.Cell) -> Path:
-        return self._either(cell, self.run_json_path(cell), self.committed_run_json(cell))
+        return self._pick_beside_rows(cell, self.run_json_path(cell), self.committed_run_json(cell))
 
     def analysis(self, cell: C.Cell) -> Path:
-        return self._either(cell, self.analysis_path(cell), self.committed_analysis(cell))
+        return self._pick_beside_rows(cell, self.analysis_path(cell), self.committed_analysis(cell))
 
     def value_map(self, cell: C.Cell, task) -> Path:
-        return self._either(cell, self.value_map_path(cell, task), self.committed_value_map(cell, task))
+        return self._pick_beside_rows(cell, self.value_map_path(cell, task), self.committed_value_map(cell, task))
 
     def sidecar(self, dataset: str) -> Path:
-        made = self.sidecar_path(dataset)
-        use = self.enabled and not made.exists() and self.sidecar_stands(dataset)
-        return self.committed_sidecar(dataset) if use else made
+        return self._pick(self.sidecar_path(dataset), self.committed_sidecar(dataset),
+                          lambda: self.sidecar_stands(dataset))
 
     def expert(self, kind: str) -> Path:
-        made = self.expert_dir(kind) / "expert.json"
-        use = self.enabled and not made.exists() and self.expert_stands(kind)
-        return self.committed_expert(kind) if use else made
+        return self._pick(self.expert_dir(kind) / "expert.json", self.committed_expert(kind),
+                          lambda: self.expert_stands(kind))
 
-    def _either(self, cell, made: Path, committed: Path) -> Path:
+    def _pick(self, made: Path, committed: Path, stands) -> Path:
+        """`committed` where reports read records, `made` is not here and the record `stands()`; else `made`."""
+        return committed if self.enabled and not made.exists() and stands() else made
+
+    def _pick_beside_rows(self, cell, made: Path, committed: Path) -> Path:
         """A run's other records stand in for its files while its rows do (a copy without rows stands for
         nothing); where the committed copy is missing, the run's own file is made (which trains the run)."""
-        use = not made.exists() and committed.exists() and self.read_from_records(cell)
-        return committed if use else made
+        return self._pick(made, committed, lambda: committed.exists() and self.rows(cell) != self.eval_path(cell))
 
 
 def _cell_dir(cell: C.Cell) -> str:
-    return f"{cell.method}/{cell.dataset}/{cell.variant}/seed{cell.seed}"
-
-
-def expert_train_hp(cfg: dict, kind: str) -> dict:
-    """An expert's training settings: without the gate's, so that changing the check retrains nothing."""
-    return {k: v for k, v in C.expert_hp(cfg, kind).items() if k != "gate"}
+    """'<method>/<dataset>/<variant>/seed<k>': the run's folder under runs/, as the other records nest it."""
+    return cell.run_dir.removeprefix("runs/")
 
 
 def write_run_rows(eval_path, final_evals: int, out) -> pd.DataFrame:
@@ -254,15 +248,13 @@ def check(records: Records, cells: list[C.Cell]) -> dict[str, list[str]]:
 def merged_config(paths) -> dict:
     """Config files merged as Snakemake merges several --configfile: each later file key by key into the
     earlier ones."""
-    def merge(base: dict, over: dict) -> dict:
-        return {**base, **{k: merge(base[k], v) if isinstance(v, dict) and isinstance(base.get(k), dict) else v
-                           for k, v in over.items()}}
+    from snakemake.utils import update_config
 
     cfg = {}
     for path in paths:
         if not Path(path).exists():
             raise C.ConfigError(f"config file {path} does not exist")
-        cfg = merge(cfg, yaml.safe_load(Path(path).read_text()) or {})
+        update_config(cfg, yaml.safe_load(Path(path).read_text()) or {})
     return cfg
 
 

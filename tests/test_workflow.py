@@ -139,7 +139,7 @@ def test_committed_value_maps_and_expert_records_stand_while_their_run_or_settin
     # Fig. 3's value maps need the runs' parameters, which do not outlive the machine: a run whose rows and
     # map are committed is not trained for fig3; one with rows but no map is. The records overlay turns this on.
     from cgcivl import config as C
-    from cgcivl.records import Records, expert_train_hp
+    from cgcivl.records import Records
 
     root = copy_tracked(tmp_path / "clone")
     cfg = C.load(REPO / "config" / "config.yaml")
@@ -162,7 +162,7 @@ def test_committed_value_maps_and_expert_records_stand_while_their_run_or_settin
     families = C.load(REPO / "config" / "families.yaml")
     expert = Records(families, root=root).committed_expert("ant")
     expert.parent.mkdir(parents=True, exist_ok=True)
-    expert.write_text(json.dumps({"kind": "ant", "hyperparameters": expert_train_hp(families, "ant")}))
+    expert.write_text(json.dumps({"kind": "ant", "hyperparameters": C.expert_train_hp(families, "ant")}))
     os.utime(expert, (0, 0))
     def expert_read():  # what rule reproduction reads of the expert (it is trained for the datasets anyway)
         out = dry_run_jobs(root, "reproduction", "--configfile", "config/families.yaml")["_out"]
@@ -170,7 +170,7 @@ def test_committed_value_maps_and_expert_records_stand_while_their_run_or_settin
         return [path for path in reads if "experts" in path]
 
     assert expert_read() == [str(expert.relative_to(root))]
-    expert.write_text(json.dumps({"kind": "ant", "hyperparameters": {**expert_train_hp(families, "ant"),
+    expert.write_text(json.dumps({"kind": "ant", "hyperparameters": {**C.expert_train_hp(families, "ant"),
                                                                      "train_steps": 10}}))
     assert expert_read() == ["results/families/experts/ant/expert.json"]  # other settings: the one trained now
 

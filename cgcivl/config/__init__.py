@@ -28,6 +28,6 @@ from cgcivl.config.hparams import (
 from cgcivl.config.cells import (
     Cell, RESTRICT_KEYS, restriction, cells, FIGURES, figure_spec, figure_cells, run_of, figure_runs,
     VALUE_METHODS, report_cells, job_seeds, all_cells)  # noqa: F401
-from cgcivl.config.protocols import dataset_protocol, expert_kind, needed_experts, expert_hp, check_expert_hp  # noqa: F401
+from cgcivl.config.protocols import dataset_protocol, expert_kind, needed_experts, expert_hp, expert_train_hp, check_expert_hp  # noqa: F401
 from cgcivl.config.captions import describe, scale_label  # noqa: F401
 from cgcivl.config.validate import validate_schema, check_semantics, load  # noqa: F401

@@ -46,6 +46,11 @@ def expert_hp(cfg: dict, kind: str) -> dict:
     return hp
 
 
+def expert_train_hp(cfg: dict, kind: str) -> dict:
+    """An expert's training settings: without the gate's, so that changing the check retrains nothing."""
+    return {k: v for k, v in expert_hp(cfg, kind).items() if k != "gate"}
+
+
 def check_expert_hp(hp: dict) -> None:
     """An expert's settings that its training loop needs (ValueError naming the setting): whole chunks of
     env steps, whole updates per chunk, a known critic aggregation."""

@@ -8,7 +8,7 @@ rule expert:
         curve=f"{RESULTS}/experts/{{kind}}/curve.parquet",
         record=f"{RESULTS}/experts/{{kind}}/expert.json",
     params:
-        hp=lambda w: R.expert_train_hp(config, w.kind),
+        hp=lambda w: C.expert_train_hp(config, w.kind),
     threads: 1
     resources:
         mem_mb=8000,
