@@ -215,11 +215,24 @@ def test_report_cells_skip_methods_without_a_value():
     ("alpha1.5", "alpha=1.5 outside [0, 1]"),
     ("eta-1", "unknown part 'eta-1'"),
     ("nohq", "unknown part 'nohq'"),
+    ("alpha0.50", "write the part 'alpha0.50' as 'alpha0.5'"),  # one folder per cell
 ])
 def test_bad_variants_name_the_value_and_what_is_allowed(variant, said):
     cfg = smoke()
     cfg["variants"] = ["default", variant]
     assert said in rejected(cfg)
+
+
+def test_a_sweep_point_is_the_same_variant_built_from_data_or_named():
+    point = C.sweep_point("eta", 1.0)
+    assert (point.name, point.methods, point.overrides) == ("eta1", frozenset({"cgcivl"}), {"eta": 1.0})
+    assert C.parse_variant("eta1") == point and C.parse_variant("noqd_eta1").overrides == {
+        "quasimetric_distillation": False, "eta": 1.0}
+    cfg = C.load(smoke())
+    fig5 = {c.variant for c in C.figure_cells(cfg, "fig5")}
+    assert fig5 == {C.sweep_point("eta", e).name for e in cfg["figures"]["fig5"]["etas"]}
+    assert all(C.resolve(cfg, c)["eta"] == C.variant_of(cfg, c.variant).overrides["eta"]
+               for c in C.figure_cells(cfg, "fig5"))
 
 
 def test_figure_sweep_values_are_checked():

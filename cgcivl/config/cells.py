@@ -5,7 +5,7 @@ from dataclasses import dataclass
 
 from cgcivl.config.hparams import resolve
 from cgcivl.config.sources import ConfigError
-from cgcivl.config.variants import parse_variant, sweep_variant
+from cgcivl.config.variants import figure_variants, parse_variant
 
 
 @dataclass(frozen=True)
@@ -20,7 +20,7 @@ class Cell:
         return f"runs/{self.method}/{self.dataset}/{self.variant}/seed{self.seed}"
 
 
-RESTRICT_KEYS = ("methods", "datasets", "variants", "seeds")
+RESTRICT_KEYS = {"methods": "method", "datasets": "dataset", "variants": "variant", "seeds": "seed"}  # -> Cell field
 
 
 def _seed_set(values, where: str) -> set[int]:
@@ -49,7 +49,7 @@ def _kept(cell: Cell, rule: dict) -> bool:
     for key, chosen in rule.items():
         if key == "seeds" and isinstance(chosen, dict):
             chosen = chosen.get(cell.method, set())
-        if getattr(cell, key[:-1]) not in chosen:
+        if getattr(cell, RESTRICT_KEYS[key]) not in chosen:
             return False
     return True
 
@@ -66,7 +66,7 @@ def cells(cfg: dict) -> list[Cell]:
 
 
 def _all_table_cells(cfg: dict) -> list[Cell]:
-    applies = {v: parse_variant(v, cfg)[0] for v in cfg["variants"]}
+    applies = {v: parse_variant(v, cfg).methods for v in cfg["variants"]}
     return [
         Cell(method, dataset, variant, seed)
         for method in cfg["methods"]
@@ -101,14 +101,8 @@ def figure_cells(cfg: dict, fig: str) -> list[Cell]:
     if fig == "curves":  # Table 1's own runs, over Table 1's seeds (no training of their own)
         return _restrict(cfg, [Cell(m, d, "default", s) for m in cfg["methods"] for d in spec["datasets"]
                                for s in cfg["seeds"]])
-    if fig == "fig1":
-        method, variants = spec["method"], [sweep_variant("alpha", a) for a in spec["alphas"]]
-    elif fig == "fig4":
-        method, variants = "cgcivl", [sweep_variant("alpha", a) for a in spec["alphas"]]
-    elif fig == "fig5":
-        method, variants = "cgcivl", [sweep_variant("eta", e) for e in spec["etas"]]
-    else:
-        method, variants = "cgcivl", ["default", "nohf", "noqd"]
+    method = spec["method"] if fig == "fig1" else "cgcivl"  # Figs. 4-6 are CGCIVL's
+    variants = [v.name for v in figure_variants(cfg, fig)]
     return _restrict(cfg, [Cell(method, d, v, s) for d in spec["datasets"] for v in variants for s in seeds])
 
 

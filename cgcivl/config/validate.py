@@ -3,7 +3,6 @@ rules a schema cannot express."""
 from __future__ import annotations
 
 import copy
-import re
 from pathlib import Path
 
 import jsonschema
@@ -12,7 +11,7 @@ from cgcivl.config.cells import FIGURES, Cell, all_cells, figure_cells, restrict
 from cgcivl.config.hparams import resolve
 from cgcivl.config.protocols import check_expert_hp, expert_hp, needed_experts
 from cgcivl.config.sources import ConfigError, _load_yaml, agent_defaults, dataset_protocols, schema
-from cgcivl.config.variants import FLAG_VARIANTS, parse_variant
+from cgcivl.config.variants import FLAGS, is_builtin_part, parse_variant
 
 
 def _format_path(path) -> str:
@@ -96,9 +95,9 @@ def check_semantics(cfg: dict) -> None:
         except ValueError as err:
             raise ConfigError(f"experts.{kind}: {err}") from None
     for name, spec in (cfg.get("named_variants") or {}).items():
-        if name in FLAG_VARIANTS or re.fullmatch(r"([a-z]+)(\d+(?:\.\d+)?)", name) or name == "default":
+        if is_builtin_part(name):
             raise ConfigError(f"named_variants.{name}: the name is taken by a built-in variant part; "
-                              f"choose another (built-in: default, {sorted(FLAG_VARIANTS)}, <prefix><number>)")
+                              f"choose another (built-in: default, {sorted(FLAGS)}, <prefix><number>)")
         for method in spec["methods"]:
             unknown = sorted(set(spec["overrides"]) - set(defaults[method]))
             if unknown:
@@ -109,7 +108,7 @@ def check_semantics(cfg: dict) -> None:
         raise ConfigError(f"report.previous.table1: {previous['table1']!r} is not a file here ({Path.cwd()}); "
                           f"allowed: a path from the repository root to a committed table1.csv")
     for variant in cfg["variants"]:
-        applies = parse_variant(variant, cfg)[0]
+        applies = parse_variant(variant, cfg).methods
         if not applies & set(cfg["methods"]):
             raise ConfigError(f"variant {variant!r} applies to {sorted(applies)}, none of methods {cfg['methods']}")
     for fig in FIGURES:
@@ -117,7 +116,7 @@ def check_semantics(cfg: dict) -> None:
             if cell.dataset not in dataset_protocols():
                 raise ConfigError(f"figures.{fig}: unknown dataset {cell.dataset!r}; allowed: "
                                   f"{sorted(dataset_protocols())}")
-            if cell.method not in parse_variant(cell.variant, cfg)[0]:
+            if cell.method not in parse_variant(cell.variant, cfg).methods:
                 raise ConfigError(f"figures.{fig}: variant {cell.variant!r} does not apply to {cell.method}")
     for cell in all_cells(cfg):
         hp = resolve(cfg, cell)

@@ -1,53 +1,116 @@
-"""The variant grammar: `default`, or parts joined by '_' (`nohf`, `alpha0.5`, `noqd_eta0.1`), each a set of
-hyperparameter overrides and the methods it applies to."""
+"""Variants: a cell's hyperparameter overrides on top of its defaults, and the methods they apply to.
+
+A variant is data (`Variant`): a name (the `<variant>` folder of a run's path), the methods it applies to
+and its overrides. The figures' sweeps build theirs from the swept key and its values (`sweep_point`);
+the config's `variants` list and the paths a user asks for name theirs in a small grammar (`parse_variant`):
+`default`, or parts joined by '_' (`nohf`, `alpha0.5`, `noqd_eta0.1`), each part a flag (`FLAGS`), a sweep
+point `<prefix><number>` (`SWEEPS`) or one of the config's `named_variants`."""
 from __future__ import annotations
 
 import re
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from cgcivl.config.sources import ConfigError, agent_defaults
 
-
-# Variants: `default`, or tokens joined by '_' (e.g. `nohf`, `alpha0.5`, `noqd_eta0.1`), each mapping to
-# hyperparameter overrides and the methods it applies to. A config may define further tokens by name
-# (`named_variants`: methods and overrides).
-FLAG_VARIANTS = {
+FLAGS = {  # part -> (methods, overrides)
     "nohf": ({"cgcivl"}, {"hierarchical": False}),
     "noqd": ({"cgcivl"}, {"quasimetric_distillation": False}),
 }
-VALUE_VARIANTS = {  # token prefix -> (methods, hyperparameter, allowed range)
+SWEEPS = {  # prefix -> (methods, the hyperparameter it sets, its allowed range)
     "alpha": ({"gcivl", "hiql", "cgcivl"}, "goal_alpha", (0.0, 1.0)),
     "eta": ({"cgcivl"}, "eta", (0.0, float("inf"))),
 }
+SWEEP_PART = re.compile(r"([a-z]+)(\d+(?:\.\d+)?)")
 
 
-def parse_variant(variant: str, cfg: dict | None = None) -> tuple[set[str], dict]:
-    """(methods the variant applies to, its hyperparameter overrides); ConfigError if malformed. Tokens
-    are the built-in ones and the config's `named_variants`."""
+@dataclass(frozen=True)
+class Variant:
+    name: str
+    methods: frozenset
+    overrides: dict = field(default_factory=dict, hash=False)
+
+
+def default_variant() -> Variant:
+    return Variant("default", frozenset(agent_defaults()))
+
+
+def sweep_point(prefix: str, value: float) -> Variant:
+    """One value of a swept hyperparameter: ('alpha', 0.5) -> alpha0.5 setting goal_alpha = 0.5 for the
+    methods with a goal mixture; ConfigError outside the key's range."""
+    if prefix not in SWEEPS:
+        raise ConfigError(f"sweep {prefix!r}: unknown; allowed {sorted(SWEEPS)}")
+    methods, key, (low, high) = SWEEPS[prefix]
+    value = float(value)
+    if not low <= value <= high:
+        raise ConfigError(f"{prefix}={value:g} outside [{low:g}, {high:g}]")
+    return Variant(f"{prefix}{np.format_float_positional(value, trim='-')}", frozenset(methods), {key: value})
+
+
+def combined(parts: list[Variant]) -> Variant:
+    """Parts applied together: their names joined by '_', the methods all of them apply to, their overrides
+    merged (a later part wins)."""
+    methods, overrides = frozenset(agent_defaults()), {}
+    for part in parts:
+        methods &= part.methods
+        overrides.update(part.overrides)
+    return Variant("_".join(p.name for p in parts), methods, overrides)
+
+
+def is_builtin_part(name: str) -> bool:
+    """Whether `name` is `default`, a flag or of a sweep point's form (names a config may not redefine)."""
+    return name == "default" or name in FLAGS or SWEEP_PART.fullmatch(name) is not None
+
+
+def _part(token: str, variant: str, named: dict) -> Variant:
+    if token in FLAGS:
+        methods, overrides = FLAGS[token]
+        return Variant(token, frozenset(methods), dict(overrides))
+    if token in named:
+        return Variant(token, frozenset(named[token]["methods"]), dict(named[token]["overrides"]))
+    match = SWEEP_PART.fullmatch(token)
+    if not match or match.group(1) not in SWEEPS:
+        allowed = sorted(FLAGS) + sorted(named) + [f"{p}<number>" for p in SWEEPS]
+        raise ConfigError(f"variant {variant!r}: unknown part {token!r}; allowed 'default' or parts {allowed} joined by '_'")
+    try:
+        point = sweep_point(match.group(1), float(match.group(2)))
+    except ConfigError as err:
+        raise ConfigError(f"variant {variant!r}: {err}") from None
+    if point.name != token:  # one folder per cell: alpha0.50 and alpha0.5 would train the same cell twice
+        raise ConfigError(f"variant {variant!r}: write the part {token!r} as {point.name!r}")
+    return point
+
+
+def parse_variant(variant: str, cfg: dict | None = None) -> Variant:
+    """The variant a user names (in the config's `variants`, or a run's path); ConfigError if malformed.
+    Parts are the built-in ones and the config's `named_variants`."""
     if variant == "default":
-        return set(agent_defaults()), {}
-    methods, overrides = set(agent_defaults()), {}
+        return default_variant()
     named = (cfg or {}).get("named_variants") or {}
-    for token in variant.split("_"):
-        if token in FLAG_VARIANTS or token in named:
-            applies, flags = FLAG_VARIANTS.get(token) or (set(named[token]["methods"]), named[token]["overrides"])
-            methods &= applies
-            overrides.update(flags)
-            continue
-        match = re.fullmatch(r"([a-z]+)(\d+(?:\.\d+)?)", token)
-        if not match or match.group(1) not in VALUE_VARIANTS:
-            allowed = sorted(FLAG_VARIANTS) + sorted(named) + [f"{p}<number>" for p in VALUE_VARIANTS]
-            raise ConfigError(f"variant {variant!r}: unknown part {token!r}; allowed 'default' or parts {allowed} joined by '_'")
-        applies, key, (low, high) = VALUE_VARIANTS[match.group(1)]
-        value = float(match.group(2))
-        if not low <= value <= high:
-            raise ConfigError(f"variant {variant!r}: {match.group(1)}={value:g} outside [{low:g}, {high:g}]")
-        methods &= applies
-        overrides[key] = value
-    return methods, overrides
+    return combined([_part(token, variant, named) for token in variant.split("_")])
 
 
-def sweep_variant(prefix: str, value: float) -> str:
-    """The variant name of one sweep value: ('alpha', 0.5) -> 'alpha0.5', ('eta', 1.0) -> 'eta1'."""
-    return f"{prefix}{np.format_float_positional(float(value), trim='-')}"
+def figure_variants(cfg: dict, fig: str) -> list[Variant]:
+    """The variants figure `fig` reads, from its spec in `cfg["figures"]`: Figs. 1 and 4 sweep alpha over
+    `alphas`, Fig. 5 eta over `etas`, Fig. 6 compares CGCIVL with its two ablations, Fig. 3 maps the values
+    of its one `variant`, the learning curves read Table 1's runs."""
+    spec = cfg["figures"][fig]
+    if fig in ("fig1", "fig4"):
+        return [sweep_point("alpha", a) for a in spec["alphas"]]
+    if fig == "fig5":
+        return [sweep_point("eta", e) for e in spec["etas"]]
+    if fig == "fig6":
+        return [parse_variant(name) for name in ("default", "nohf", "noqd")]
+    if fig == "fig3":
+        return [parse_variant(spec["variant"], cfg)]
+    return [default_variant()]
+
+
+def variant_of(cfg: dict, name: str) -> Variant:
+    """The variant called `name` in `cfg`: one of its `variants` or of its figures' (built from their specs),
+    or else one a user names by the grammar (a run's path outside the config's plan)."""
+    planned = [parse_variant(v, cfg) for v in cfg.get("variants", [])]
+    for fig in cfg.get("figures") or {}:
+        planned += figure_variants(cfg, fig)
+    return next((v for v in planned if v.name == name), None) or parse_variant(name, cfg)
