@@ -85,15 +85,15 @@ def gaussian_sample(key, mean, log_std, temperature):
     return mean + temperature * jnp.exp(log_std) * jax.random.normal(key, mean.shape)
 
 
-def apply_on_sets(fn, sets, batched: bool = True, axis: int = -1) -> list:
+def jointly(fn, *sets, axis: int = -1) -> list:
     """`[fn(*args) for args in sets]`, computed as one call: the sets' arrays concatenated along their batch
-    axis (axis 0 of every argument), the output split back along the output's batch `axis`. One forward
-    instead of one per set: fewer, larger ops (what pays where a step is bound by per-op overhead; on one
-    CPU core at the default size it is bound by matmul FLOPs instead, BENCHMARKS.md, "The default size, side by side"). Every
-    row of a batched forward shares its backward pass, so a set whose output no loss reads belongs in a
-    gradient-free call. `batched=False` calls `fn` once per set (the plain formulation; the tests check
-    that both give the same losses and gradients)."""
-    if not batched or len(sets) <= 1:
+    axis (axis 0 of every argument), the output split back along the output's batch `axis`. One forward of a
+    network on several (state, goal) sets instead of one per set: fewer, larger ops, measured to pay at the
+    default size for the agents that use it (BENCHMARKS.md, "One forward per network"). Every row of a joint
+    forward shares its backward pass, so a set whose output no loss reads belongs in a gradient-free call.
+    tests/test_batched.py swaps this for the per-set list above and checks every agent's losses and
+    gradients are the same."""
+    if len(sets) <= 1:
         return [fn(*args) for args in sets]
     sizes = np.cumsum([args[0].shape[0] for args in sets])[:-1]
     out = fn(*(jnp.concatenate(parts, axis=0) for parts in zip(*sets)))

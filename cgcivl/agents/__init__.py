@@ -16,10 +16,8 @@ def batch_spec(agent) -> BatchSpec:
     return BatchSpec.from_hp(agent.hp, getattr(agent, "extra_goals", ()))
 
 
-def make_agent(method: str, hp: dict, action_dim: int, batched: bool = True):
-    """The agent of `method`. `batched=False` evaluates each (state, goal) set in a forward of its own (the
-    plain formulation, for tests and benchmarks); the default runs one forward per network and parameter
-    set. Both give the same losses and gradients to float precision."""
+def make_agent(method: str, hp: dict, action_dim: int):
+    """The agent of `method`, for the cell's resolved hyperparameters `hp`."""
     if method not in AGENTS:
         raise ValueError(f"method {method!r}: allowed {sorted(AGENTS)}")
-    return AGENTS[method](hp, action_dim, batched)
+    return AGENTS[method](hp, action_dim)

@@ -39,8 +39,8 @@ Ablations (Section 5.3), selected by hyperparameters that variants set:
 
 Goal distributions (Eq. 4): with c = value_p_curgoal, TD goals are the current state with prob c, a future
 state of the same trajectory with prob (1 - c) * goal_alpha, a random dataset state with (1 - c) * (1 -
-goal_alpha); distillation goals the same with alpha_d (config.py resolves these into value_p_* and
-distill_p_*).
+goal_alpha); distillation goals the same with alpha_d (cgcivl.config.hparams resolves these into value_p_*
+and distill_p_*).
 
 Diagnostics (train.parquet, per goal set k in td / distill / random): gap_k = mean(V_v - V_d), in_band_k =
 share of pairs whose V_v - V_d lies in the mask band, vv_below_floor_k and vd_below_floor_k = share of
@@ -128,7 +128,7 @@ def value_diagnostics(v_v: dict, v_d: dict, floor: float, mask_low: float, mask_
 
 
 class CGCIVL:
-    def __init__(self, hp: dict, action_dim: int, batched: bool = True):
+    def __init__(self, hp: dict, action_dim: int):
         if hp["policy_value"] not in ("theta_v", "theta_d"):
             raise ValueError(f"cgcivl policy_value {hp['policy_value']!r}: allowed 'theta_v', 'theta_d'")
         if hp["policy_value"] == "theta_d" and not hp["quasimetric_distillation"]:
@@ -137,7 +137,7 @@ class CGCIVL:
             raise ValueError(f"cgcivl dist_value {hp['dist_value']!r}: allowed {list(DIST_VALUES)}")
         if hp["distill_form"] not in DISTILL_FORMS:
             raise ValueError(f"cgcivl distill_form {hp['distill_form']!r}: allowed {list(DISTILL_FORMS)}")
-        self.hp, self.batched = hp, batched
+        self.hp = hp
         self.qd = hp["quasimetric_distillation"]
         self.constrained = self.qd and hp["distill_form"] == "constrained"
         self.split = self.qd and hp["split_by_trajectory"]
@@ -178,19 +178,20 @@ class CGCIVL:
         """V_d on several (state, goal) sets: one encoder forward on every distinct array (the states the
         sets share are encoded once) and one IQE head on all pairs. Pairs named in `frozen` carry no
         gradient: their latents are stop-gradient'ed, and arrays only they read are encoded in a second,
-        gradient-free forward (a backward pass over rows no loss reads would cost matmul FLOPs). {name: [B]}."""
+        gradient-free forward (a backward pass over rows no loss reads would cost matmul FLOPs). {name: [B]}.
+        With SubgoalRepValue.forward, 1.12x the steps/s of plain forwards at the default size (BENCHMARKS.md)."""
         sg = jax.lax.stop_gradient
         live = {id(x): x for name, pair in pairs.items() if name not in frozen for x in pair}
         dead = {id(x): x for name, pair in pairs.items() if name in frozen for x in pair if id(x) not in live}
         z = {}
         for arrays, params in ((live, dist_params), (dead, sg(dist_params))):
             encode = lambda x, p=params: self.dist_net.apply({"params": p}, x, method=nets.GCIQEValue.encode)  # noqa: E731
-            z.update(zip(arrays, nets.apply_on_sets(encode, [(a,) for a in arrays.values()], self.batched, axis=0)))
+            z.update(zip(arrays, nets.jointly(encode, *((a,) for a in arrays.values()), axis=0)))
         latents = [(z[id(s)], z[id(g)]) if name not in frozen else (sg(z[id(s)]), sg(z[id(g)]))
                    for name, (s, g) in pairs.items()]
         distance = lambda zs, zg: self.dist_net.apply({"params": dist_params}, zs, zg,  # noqa: E731
                                                       method=nets.GCIQEValue.distance)
-        d = nets.apply_on_sets(distance, latents, self.batched)
+        d = nets.jointly(distance, *latents)
         return {name: distance_to_value(x, self.hp["dist_value"], self.hp["discount"]) for name, x in zip(pairs, d)}
 
     def goal_values(self, params, observations, goals) -> dict:
@@ -258,8 +259,7 @@ class CGCIVL:
         grad, reps, frozen_v, (next_v_t, v_t) = self.value_net.forward(
             params, target_params["value"], batch,
             {"td": (obs, batch["value_goals"]), "random": (obs, batch["random_goals"])},
-            {**pol_sets, **rep_sets, **distill_set}, (list(pol_sets) if policy_from_v else []) + list(distill_set),
-            self.batched)
+            {**pol_sets, **rep_sets, **distill_set}, (list(pol_sets) if policy_from_v else []) + list(distill_set))
         v, v_rand = grad["td"], grad["random"]
         v_v, v_d, loss, info = {"td": v.mean(0), "random": v_rand.mean(0)}, {}, 0.0, {}
         if self.qd:

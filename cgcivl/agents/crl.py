@@ -28,10 +28,10 @@ def binary_nce_loss(phi, psi):
 
 
 class CRL:
-    def __init__(self, hp: dict, action_dim: int, batched: bool = True):
+    def __init__(self, hp: dict, action_dim: int):
         if hp["actor_loss"] not in ("ddpgbc", "awr"):
             raise ValueError(f"crl actor_loss {hp['actor_loss']!r}: allowed 'ddpgbc', 'awr'")
-        self.hp = hp  # `batched`: make_agent's one signature; this agent merges no forwards (BENCHMARKS.md, Issue 19)
+        self.hp = hp
         dims = tuple(hp["value_hidden_dims"])
         self.critic_net = nets.GCBilinearValue(dims, hp["latent_dim"], hp["layer_norm"], num_ensemble=2)
         self.value_net = nets.GCBilinearValue(dims, hp["latent_dim"], hp["layer_norm"], num_ensemble=1)

@@ -12,8 +12,8 @@ from cgcivl.agents.common import State, apply_gradients, clip_actions, init_stat
 
 
 class GCBC:
-    def __init__(self, hp: dict, action_dim: int, batched: bool = True):
-        self.hp = hp  # `batched`: make_agent's one signature; this agent merges no forwards (BENCHMARKS.md, Issue 19)
+    def __init__(self, hp: dict, action_dim: int):
+        self.hp = hp
         self.actor_net = nets.GCGaussianActor(tuple(hp["actor_hidden_dims"]), action_dim, const_std=hp["const_std"])
         self.optimizer = make_optimizer(hp["lr"])
 

@@ -22,10 +22,10 @@ def iql_critic_loss(q, rewards, masks, next_v, discount):
 
 
 class GCIQL:
-    def __init__(self, hp: dict, action_dim: int, batched: bool = True):
+    def __init__(self, hp: dict, action_dim: int):
         if hp["actor_loss"] not in ("ddpgbc", "awr"):
             raise ValueError(f"gciql actor_loss {hp['actor_loss']!r}: allowed 'ddpgbc', 'awr'")
-        self.hp = hp  # `batched`: make_agent's one signature; this agent merges no forwards (BENCHMARKS.md, Issue 19)
+        self.hp = hp
         dims = tuple(hp["value_hidden_dims"])
         self.value_net = nets.GCValue(dims, layer_norm=hp["layer_norm"], num_ensemble=1)
         self.critic_net = nets.GCValue(dims, layer_norm=hp["layer_norm"], num_ensemble=2)

@@ -30,11 +30,10 @@ def expectile_td_loss(v, v_target, next_v_target, rewards, masks, discount, expe
 
 
 class GCIVL:
-    """Pure functions over a `State`; `hp` is the cell's resolved hyperparameter dict. `batched`: evaluate a
-    network's several (state, goal) sets in one forward (nets.apply_on_sets), or one forward per set."""
+    """Pure functions over a `State`; `hp` is the cell's resolved hyperparameter dict."""
 
-    def __init__(self, hp: dict, action_dim: int, batched: bool = True):
-        self.hp, self.batched = hp, batched
+    def __init__(self, hp: dict, action_dim: int):
+        self.hp = hp
         self.value_net = nets.GCValue(tuple(hp["value_hidden_dims"]), layer_norm=hp["layer_norm"], num_ensemble=2)
         self.policy = FlatAWR(hp["actor_hidden_dims"], action_dim, hp["const_std"], hp["alpha"])
         self.optimizer = make_optimizer(hp["lr"])
@@ -56,8 +55,8 @@ class GCIVL:
         """Eq. (11): expectile TD regression of the twin V onto targets from the target network (one forward
         of the target on (s', g) and (s, g))."""
         obs, goals = batch["observations"], batch["value_goals"]
-        next_v_t, v_t = nets.apply_on_sets(functools.partial(self.value, target_value_params),
-                                           [(batch["next_observations"], goals), (obs, goals)], self.batched)
+        next_v_t, v_t = nets.jointly(functools.partial(self.value, target_value_params),
+                                     (batch["next_observations"], goals), (obs, goals))
         v = self.value(value_params, obs, goals)
         loss = expectile_td_loss(v, v_t, next_v_t, batch["rewards"], batch["masks"], self.hp["discount"],
                                  self.hp["expectile"])
@@ -67,7 +66,7 @@ class GCIVL:
         value_loss, value_info = self.value_loss(params["value"], target_params["value"], batch)
         frozen = jax.lax.stop_gradient(params["value"])
         sets = self.policy.value_sets(batch)
-        values = nets.apply_on_sets(lambda o, g: self.value(frozen, o, g).mean(0), list(sets.values()), self.batched)
+        values = nets.jointly(lambda o, g: self.value(frozen, o, g).mean(0), *sets.values())
         actor_loss, actor_info = self.policy.loss(params, dict(zip(sets, values)), batch)
         return value_loss + actor_loss, {**value_info, **actor_info}
 

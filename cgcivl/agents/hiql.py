@@ -48,7 +48,7 @@ class SubgoalRepValue:
         return self.mlp_apply(mlp_params, observations, self.rep(rep_params, observations, goals))
 
     def forward(self, params: dict, target_mlp_params, batch, grad_sets: dict, frozen_sets: dict,
-                frozen_value_names, batched: bool = True):
+                frozen_value_names):
         """Every value a HIQL-style loss reads, with one forward of phi and of the MLP per parameter set:
           grad     phi and MLP with gradient on `grad_sets` (must hold "td": (s, g) of the TD batch),
           frozen   phi without gradient on "next_td" = (s', g) and every pair of `frozen_sets`, the MLP
@@ -56,32 +56,31 @@ class SubgoalRepValue:
           target   the target MLP on the online phi of (s', g) and (s, g) (the latter is the grad pass's
                    phi, not computed again).
         Returns (grad values {name: [2, B]}, frozen reps {name: [B, k]}, frozen values {name: [B], the twin
-        mean}, (V_target(s', g), V_target(s, g)), each [2, B])."""
+        mean}, (V_target(s', g), V_target(s, g)), each [2, B]). One joint forward per network and parameter
+        set, not one per pair: 1.14x the steps/s of the plain forwards at the default size (BENCHMARKS.md)."""
         sg = jax.lax.stop_gradient
-        on_sets = functools.partial(nets.apply_on_sets, batched=batched)
         obs, nobs, goals = batch["observations"], batch["next_observations"], batch["value_goals"]
-        grad_reps = dict(zip(grad_sets, on_sets(functools.partial(self.rep, params["goal_rep"]),
-                                                list(grad_sets.values()), axis=0)))
+        grad_reps = dict(zip(grad_sets, nets.jointly(functools.partial(self.rep, params["goal_rep"]),
+                                                     *grad_sets.values(), axis=0)))
         frozen_all = {"next_td": (nobs, goals), **frozen_sets}
-        reps = dict(zip(frozen_all, on_sets(functools.partial(self.rep, sg(params["goal_rep"])),
-                                            list(frozen_all.values()), axis=0)))
-        grad_values = on_sets(functools.partial(self.mlp_apply, params["value"]),
-                              [(grad_sets[k][0], grad_reps[k]) for k in grad_sets])
-        next_v_t, v_t = on_sets(functools.partial(self.mlp_apply, target_mlp_params),
-                                [(nobs, reps["next_td"]), (obs, sg(grad_reps["td"]))])
+        reps = dict(zip(frozen_all, nets.jointly(functools.partial(self.rep, sg(params["goal_rep"])),
+                                                 *frozen_all.values(), axis=0)))
+        grad_values = nets.jointly(functools.partial(self.mlp_apply, params["value"]),
+                                   *((grad_sets[k][0], grad_reps[k]) for k in grad_sets))
+        next_v_t, v_t = nets.jointly(functools.partial(self.mlp_apply, target_mlp_params),
+                                     (nobs, reps["next_td"]), (obs, sg(grad_reps["td"])))
         frozen_mlp = sg(params["value"])
-        frozen_values = on_sets(lambda o, z: self.mlp_apply(frozen_mlp, o, z).mean(0),
-                                [(frozen_all[k][0], reps[k]) for k in frozen_value_names])
+        frozen_values = nets.jointly(lambda o, z: self.mlp_apply(frozen_mlp, o, z).mean(0),
+                                     *((frozen_all[k][0], reps[k]) for k in frozen_value_names))
         return (dict(zip(grad_sets, grad_values)), reps, dict(zip(frozen_value_names, frozen_values)),
                 (next_v_t, v_t))
 
 
 class HIQL:
-    """Pure functions over a `State`; `hp` is the cell's resolved hyperparameter dict. `batched`: one
-    forward per network and parameter set (nets.apply_on_sets), or one per (state, goal) set."""
+    """Pure functions over a `State`; `hp` is the cell's resolved hyperparameter dict."""
 
-    def __init__(self, hp: dict, action_dim: int, batched: bool = True):
-        self.hp, self.batched = hp, batched
+    def __init__(self, hp: dict, action_dim: int):
+        self.hp = hp
         self.value_net = SubgoalRepValue(hp["value_hidden_dims"], hp["rep_dim"], hp["layer_norm"])
         self.policy = Hierarchical(hp["actor_hidden_dims"], hp["rep_dim"], action_dim, hp["const_std"],
                                    hp["high_alpha"], hp["low_alpha"])
@@ -110,7 +109,7 @@ class HIQL:
         pol_sets = self.policy.value_sets(batch)
         grad, reps, values, (next_v_t, v_t) = self.value_net.forward(
             params, target_params["value"], batch, {"td": (batch["observations"], batch["value_goals"])},
-            {**pol_sets, **self.policy.rep_sets(batch)}, list(pol_sets), self.batched)
+            {**pol_sets, **self.policy.rep_sets(batch)}, list(pol_sets))
         v = grad["td"]
         value_loss = expectile_td_loss(v, v_t, next_v_t, batch["rewards"], batch["masks"], hp["discount"],
                                        hp["expectile"])

@@ -31,12 +31,12 @@ def qrl_value_losses(d_neg, d_pos, lam, eps):
 
 
 class QRL:
-    def __init__(self, hp: dict, action_dim: int, batched: bool = True):
+    def __init__(self, hp: dict, action_dim: int):
         if hp["actor_loss"] not in ("ddpgbc", "awr"):
             raise ValueError(f"qrl actor_loss {hp['actor_loss']!r}: allowed 'ddpgbc', 'awr'")
         if hp["quasimetric_type"] != "iqe":
             raise ValueError(f"qrl quasimetric_type {hp['quasimetric_type']!r}: allowed 'iqe'")
-        self.hp, self.batched = hp, batched
+        self.hp = hp
         dims = tuple(hp["value_hidden_dims"])
         self.value_net = nets.GCIQEValue(dims, hp["latent_dim"], hp["iqe_dim_per_component"], hp["layer_norm"])
         self.dynamics_net = nets.MLP((*dims, hp["latent_dim"]), activate_final=False, layer_norm=hp["layer_norm"])
@@ -93,8 +93,8 @@ class QRL:
         log_prob = nets.gaussian_log_prob(mean, log_std, batch["actions"])
         z_goal = self.encode(value_params, goals)
         if self.hp["actor_loss"] == "awr":
-            d_cur, d_next = nets.apply_on_sets(functools.partial(self.distance, value_params),
-                                               [(z_obs, z_goal), (z_next, z_goal)], self.batched)
+            d_cur, d_next = nets.jointly(functools.partial(self.distance, value_params), (z_obs, z_goal),
+                                         (z_next, z_goal))
             adv = d_cur - d_next
             loss = -(awr_weight(adv, self.hp["alpha"]) * log_prob).mean()
             return loss, {"actor_loss": loss, "adv": adv.mean()}
@@ -107,13 +107,13 @@ class QRL:
         """One encoder forward on s, s' and the random goals and one IQE head on all four distances serve the
         value and dynamics losses (both train phi); the actor reads them without gradient."""
         sg = jax.lax.stop_gradient
-        on_sets = functools.partial(nets.apply_on_sets, batched=self.batched)
         encode = functools.partial(self.encode, params["value"])
-        z_obs, z_next, z_goal = on_sets(encode, [(batch["observations"],), (batch["next_observations"],),
-                                                 (batch["value_goals"],)], axis=0)
+        z_obs, z_next, z_goal = nets.jointly(encode, (batch["observations"],), (batch["next_observations"],),
+                                             (batch["value_goals"],), axis=0)
         pred = self.predict_next(params["dynamics"], z_obs, batch["actions"])
-        d_neg, d_pos, d_next_pred, d_pred_next = on_sets(functools.partial(self.distance, params["value"]), [
-            (z_obs, z_goal), (z_obs, z_next), (z_next, pred), (pred, z_next)])
+        d_neg, d_pos, d_next_pred, d_pred_next = nets.jointly(functools.partial(self.distance, params["value"]),
+                                                              (z_obs, z_goal), (z_obs, z_next), (z_next, pred),
+                                                              (pred, z_next))
         value_loss, vi = self.value_loss(d_neg, d_pos, params["log_lambda"])
         dyn_loss, di = self.dynamics_loss(d_next_pred, d_pred_next)
         actor_loss, ai = self.actor_loss(params["actor"], sg(params["value"]), sg(params["dynamics"]), sg(z_obs),
