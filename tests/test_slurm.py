@@ -1,5 +1,5 @@
 """workflow/profiles/slurm for real: a single-node SLURM (Debian's slurm-wlm with munge), started by this
-test, runs a restricted smoke config through snakemake-executor-plugin-slurm.
+test, runs a one-cell smoke-sized config through snakemake-executor-plugin-slurm, preempting its train job.
 
 The node has no GPUs, so the command line sets the GPU rules' `gpu` resource to 0; everything else is the
 profile as shipped (its `cpu` and `gpu` partitions both exist on the test node). Needs root and the
@@ -113,28 +113,10 @@ def local_slurm(tmp_path_factory):
             subprocess.run(["pkill", "-x", "munged"])
 
 
-def test_slurm_profile_runs_a_restricted_smoke_config(local_slurm, tmp_path):
-    copy_tracked(tmp_path)
-    restrict = "restrict={methods: [gcivl], seeds: [0], datasets: [pointmaze-medium-stitch-v0]}"
-    cmd = [*SNAKEMAKE, "--profile", "workflow/profiles/slurm", "--configfile", "config/smoke.yaml",
-           "--config", restrict, "--set-resources", "train:gpu=0", "expert:gpu=0",
-           "--slurm-status-command", "squeue", "--slurm-init-seconds-before-status-checks", "5",
-           "--slurm-keep-successful-logs", "--", "table1"]
-    proc = subprocess.run(cmd, cwd=tmp_path, env=local_slurm, capture_output=True, text=True, timeout=1200)
-    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-5000:]
-    table = pd.read_csv(tmp_path / "paper_figs" / "smoke" / "table1.csv")
-    ran = table[table.status == "run"]
-    assert set(zip(ran.method, ran.dataset)) == {("gcivl", "pointmaze-medium-stitch-v0")}
-    # The jobs really went through SLURM: the plugin keeps one log per SLURM job.
-    logs = list((tmp_path / ".snakemake" / "slurm_logs").rglob("*.log"))
-    rules = {part for p in logs for part in p.relative_to(tmp_path / ".snakemake" / "slurm_logs").parts[:1]}
-    assert rules >= {"rule_dataset", "rule_train", "rule_table1"}, logs
-
-
-def test_a_cancelled_train_job_is_resubmitted_and_resumes_from_its_checkpoint(local_slurm, tmp_path):
-    """Preemption as a cluster user meets it: `scancel` of the running train job after its first
-    checkpoint. The profile's retries submit it again, it resumes from the checkpoint, and its files equal
-    an uninterrupted local run's."""
+def test_slurm_profile_runs_table1_and_a_cancelled_train_job_resumes_from_its_checkpoint(local_slurm, tmp_path):
+    """Table 1 through the SLURM profile, with preemption as a cluster user meets it: `scancel` of the
+    running train job after its first checkpoint. The profile's retries submit it again, it resumes from the
+    checkpoint, its files equal an uninterrupted local run's, and every job went through SLURM."""
     cfg = yaml.safe_load((REPO / "config" / "smoke.yaml").read_text())
     cfg.update(name="preempt", methods=["gcivl"], datasets=["pointmaze-medium-navigate-v0"], seeds=[0],
                variants=["default"])
@@ -148,7 +130,7 @@ def test_a_cancelled_train_job_is_resubmitted_and_resumes_from_its_checkpoint(lo
 
     cmd = [*SNAKEMAKE, "--profile", "workflow/profiles/slurm", "--set-resources", "train:gpu=0",
            "--slurm-status-command", "squeue", "--slurm-init-seconds-before-status-checks", "5",
-           "table1", "--configfile", "preempt.yaml"]
+           "--slurm-keep-successful-logs", "table1", "--configfile", "preempt.yaml"]
     proc = subprocess.Popen(cmd, cwd=roots["slurm"], env=local_slurm, stdout=subprocess.PIPE,
                             stderr=subprocess.STDOUT, text=True)
     deadline = time.time() + 900
@@ -168,3 +150,10 @@ def test_a_cancelled_train_job_is_resubmitted_and_resumes_from_its_checkpoint(lo
                    check=True, capture_output=True, timeout=1200)
     for name in ("eval.parquet", "train.parquet", "params.msgpack"):
         assert (roots["slurm"] / run / name).read_bytes() == (roots["local"] / run / name).read_bytes(), name
+    table = pd.read_csv(roots["slurm"] / "paper_figs" / "preempt" / "table1.csv")
+    ran = table[table.status == "run"]
+    assert set(zip(ran.method, ran.dataset)) == {("gcivl", "pointmaze-medium-navigate-v0")}
+    # The jobs really went through SLURM: the plugin keeps one log per SLURM job.
+    logs = roots["slurm"] / ".snakemake" / "slurm_logs"
+    rules = {p.relative_to(logs).parts[0] for p in logs.rglob("*.log")}
+    assert rules >= {"rule_dataset", "rule_train", "rule_table1"}, rules
