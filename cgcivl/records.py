@@ -47,7 +47,7 @@ class Records:
     config: dict
     root: Path = Path(".")
     into: Path | None = None  # committed records elsewhere than paper_figs/<name>/ (e.g. a set of re-runs)
-    _hashes: dict = field(default_factory=dict, compare=False, repr=False)  # rows read once per file state
+    _verdicts: dict = field(default_factory=dict, compare=False, repr=False)  # once per cell and file state
 
     @property
     def results(self) -> Path:
@@ -105,10 +105,11 @@ class Records:
         rows = self.committed_rows(cell)
         if not rows.exists():
             return False
-        key = (rows, rows.stat().st_mtime_ns)
-        if key not in self._hashes:
-            self._hashes[key] = set(pd.read_csv(rows, usecols=["config_hash"], dtype=str)["config_hash"])
-        return self._hashes[key] == {C.config_hash(C.resolve(self.config, cell))}
+        key = (cell, rows.stat().st_mtime_ns)  # a run's rows and its other records ask the same question
+        if key not in self._verdicts:
+            made_under = set(pd.read_csv(rows, usecols=["config_hash"], dtype=str)["config_hash"])
+            self._verdicts[key] = made_under == {C.config_hash(C.resolve(self.config, cell))}
+        return self._verdicts[key]
 
     def sidecar_stands(self, dataset: str) -> bool:
         committed = self.committed_sidecar(dataset)

@@ -231,8 +231,20 @@ def test_a_sweep_point_is_the_same_variant_built_from_data_or_named():
     cfg = C.load(smoke())
     fig5 = {c.variant for c in C.figure_cells(cfg, "fig5")}
     assert fig5 == {C.sweep_point("eta", e).name for e in cfg["figures"]["fig5"]["etas"]}
-    assert all(C.resolve(cfg, c)["eta"] == C.variant_of(cfg, c.variant).overrides["eta"]
+    assert all(C.resolve(cfg, c)["eta"] == C.sweep_point("eta", float(c.variant[3:])).overrides["eta"]
                for c in C.figure_cells(cfg, "fig5"))
+
+
+@pytest.mark.parametrize("name", ["smoke", "config", "paper", "long", "families", "mechanism"])
+def test_every_planned_variant_parses_back_from_its_name(name):
+    """What lets a cell carry only its variant's name: every variant a config plans, its figures' sweep
+    points included, is the Variant its name parses to."""
+    from cgcivl.config.variants import figure_variants
+
+    cfg = C.load(REPO / "config" / f"{name}.yaml")
+    planned = [C.parse_variant(v, cfg) for v in cfg["variants"]]
+    planned += [v for fig in cfg.get("figures") or {} for v in figure_variants(cfg, fig)]
+    assert planned and all(C.parse_variant(v.name, cfg) == v for v in planned)
 
 
 def test_figure_sweep_values_are_checked():

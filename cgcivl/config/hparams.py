@@ -10,7 +10,7 @@ import json
 from typing import TYPE_CHECKING
 
 from cgcivl.config.sources import agent_defaults, per_dataset_overrides
-from cgcivl.config.variants import variant_of
+from cgcivl.config.variants import parse_variant
 
 if TYPE_CHECKING:  # annotations only: cells imports this module
     from cgcivl.config.cells import Cell
@@ -28,7 +28,7 @@ def resolve(cfg: dict, cell: Cell) -> dict:
     overrides = cfg.get("overrides", {})
     hp.update({k: v for k, v in overrides.get("all", {}).items() if k in hp})
     hp.update(overrides.get(cell.method, {}))
-    hp.update(variant_of(cfg, cell.variant).overrides)
+    hp.update(parse_variant(cell.variant, cfg).overrides)  # a sweep point's name is its value (sweep_point)
     apply_goal_alphas(hp)
     hp.update({k: cfg["run"][k] for k in RUN_KEYS})
     hp["final_evals"] = cfg["eval"]["final_evals"]

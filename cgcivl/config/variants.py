@@ -4,7 +4,9 @@ A variant is data (`Variant`): a name (the `<variant>` folder of a run's path), 
 and its overrides. The figures' sweeps build theirs from the swept key and its values (`sweep_point`);
 the config's `variants` list and the paths a user asks for name theirs in a small grammar (`parse_variant`):
 `default`, or parts joined by '_' (`nohf`, `alpha0.5`, `noqd_eta0.1`), each part a flag (`FLAGS`), a sweep
-point `<prefix><number>` (`SWEEPS`) or one of the config's `named_variants`."""
+point `<prefix><number>` (`SWEEPS`) or one of the config's `named_variants`. A sweep point's name is
+canonical (`alpha0.5`, never `alpha0.50`), so it parses back to the same Variant and a cell's variant name
+is all its hyperparameters need."""
 from __future__ import annotations
 
 import re
@@ -105,12 +107,3 @@ def figure_variants(cfg: dict, fig: str) -> list[Variant]:
     if fig == "fig3":
         return [parse_variant(spec["variant"], cfg)]
     return [default_variant()]
-
-
-def variant_of(cfg: dict, name: str) -> Variant:
-    """The variant called `name` in `cfg`: one of its `variants` or of its figures' (built from their specs),
-    or else one a user names by the grammar (a run's path outside the config's plan)."""
-    planned = [parse_variant(v, cfg) for v in cfg.get("variants", [])]
-    for fig in cfg.get("figures") or {}:
-        planned += figure_variants(cfg, fig)
-    return next((v for v in planned if v.name == name), None) or parse_variant(name, cfg)

@@ -136,7 +136,7 @@ rule ablation:
         final_evals=config["eval"]["final_evals"],
         title=f"Ablation: what each part contributes ({NAME})",
         about=C.describe(config, CELLS),
-        descriptions={v: ", ".join(f"{k}={x}" for k, x in C.variant_of(config, v).overrides.items()) or "as configured"
+        descriptions={v: ", ".join(f"{k}={x}" for k, x in C.parse_variant(v, config).overrides.items()) or "as configured"
                       for v in config["variants"]},
     threads: 1
     resources:
