@@ -19,7 +19,7 @@ One module per job, all re-exported here (`from cgcivl import config as C`; `C.r
 """
 # The public names of the modules below, so that callers read C.<name> whichever module holds it.
 from cgcivl.config.sources import (
-    REPO_ROOT, CONFIG_DIR, SCHEMA_PATH, ConfigError, agent_defaults, per_dataset_overrides,
+    REPO_ROOT, CONFIG_DIR, SCHEMA_PATH, ConfigError, agent_defaults, per_dataset_overrides, method_names, method_defaults,
     dataset_protocols, expert_defaults, schema)  # noqa: F401
 from cgcivl.config.variants import FLAGS, SWEEPS, Variant, parse_variant, sweep_point  # noqa: F401
 from cgcivl.config.hparams import (

@@ -9,7 +9,7 @@ import hashlib
 import json
 from typing import TYPE_CHECKING
 
-from cgcivl.config.sources import agent_defaults, per_dataset_overrides
+from cgcivl.config.sources import method_defaults
 from cgcivl.config.variants import parse_variant
 
 if TYPE_CHECKING:  # annotations only: cells imports this module
@@ -22,9 +22,7 @@ RUN_KEYS = ("log_interval", "eval_interval", "evaluate")
 
 def resolve(cfg: dict, cell: Cell) -> dict:
     """The flat hyperparameter dict of one cell (seed excluded: seeds share hyperparameters)."""
-    defaults = agent_defaults()[cell.method]
-    hp = dict(defaults)
-    hp.update(per_dataset_overrides()[cell.dataset][cell.method])
+    hp = method_defaults(cell.method, cell.dataset)
     overrides = cfg.get("overrides", {})
     hp.update({k: v for k, v in overrides.get("all", {}).items() if k in hp})
     hp.update(overrides.get(cell.method, {}))
@@ -65,7 +63,7 @@ def as_recorded(hp: dict) -> dict:
 def with_added_keys(hp: dict, method: str) -> dict:
     """`hp` of `method` (a run record's, or `as_recorded`'s) with each of the method's ADDED_KEYS it lacks at
     its recorded value."""
-    return {**{k: v for k, v in ADDED_KEYS.items() if k in agent_defaults()[method]}, **hp}
+    return {**{k: v for k, v in ADDED_KEYS.items() if k in method_defaults(method)}, **hp}
 
 
 def config_hash(hp: dict) -> str:

@@ -23,19 +23,39 @@ def _parse_yaml(path: Path, mtime: float):
         return yaml.safe_load(f)
 
 
-def _load_yaml(path: Path) -> dict:
-    """A fresh copy of a YAML file's content (parsed once per file version: resolving every cell of the
-    paper config reads the hyperparameter files hundreds of times)."""
+def _shared(path: Path) -> dict:
+    """A YAML file's content as parsed once per file version, shared by every caller: read it, never change it."""
     path = Path(path)
-    return copy.deepcopy(_parse_yaml(path.resolve(), path.stat().st_mtime))
+    return _parse_yaml(path.resolve(), path.stat().st_mtime)
+
+
+def _load_yaml(path: Path) -> dict:
+    """A fresh copy of a YAML file's content, the caller's to change."""
+    return copy.deepcopy(_shared(path))
+
+
+AGENTS, PER_DATASET = CONFIG_DIR / "agents.yaml", CONFIG_DIR / "per_dataset.yaml"
 
 
 def agent_defaults() -> dict:
-    return _load_yaml(CONFIG_DIR / "agents.yaml")
+    return _load_yaml(AGENTS)
 
 
 def per_dataset_overrides() -> dict:
-    return _load_yaml(CONFIG_DIR / "per_dataset.yaml")
+    return _load_yaml(PER_DATASET)
+
+
+def method_names() -> frozenset:
+    return frozenset(_shared(AGENTS))
+
+
+def method_defaults(method: str, dataset: str | None = None) -> dict:
+    """A fresh copy of `method`'s defaults, with `dataset`'s overrides for it where one is given. Copied part by
+    part, not file by file: the paper config resolves its 1,512 cells some 17,000 times while it plans."""
+    hp = dict(_shared(AGENTS)[method])
+    if dataset is not None:
+        hp.update(_shared(PER_DATASET)[dataset][method])
+    return copy.deepcopy(hp)
 
 
 def dataset_protocols() -> dict:

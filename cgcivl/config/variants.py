@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from cgcivl.config.sources import ConfigError, agent_defaults
+from cgcivl.config.sources import ConfigError, method_names
 
 FLAGS = {  # part -> (methods, overrides)
     "nohf": ({"cgcivl"}, {"hierarchical": False}),
@@ -35,7 +35,7 @@ class Variant:
 
 
 def default_variant() -> Variant:
-    return Variant("default", frozenset(agent_defaults()))
+    return Variant("default", method_names())
 
 
 def sweep_point(prefix: str, value: float) -> Variant:
@@ -53,7 +53,7 @@ def sweep_point(prefix: str, value: float) -> Variant:
 def combined(parts: list[Variant]) -> Variant:
     """Parts applied together: their names joined by '_', the methods all of them apply to, their overrides
     merged (a later part wins)."""
-    methods, overrides = frozenset(agent_defaults()), {}
+    methods, overrides = method_names(), {}
     for part in parts:
         methods &= part.methods
         overrides.update(part.overrides)
