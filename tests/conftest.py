@@ -28,6 +28,29 @@ def tiny_pointmaze(tmp_path_factory):
     return path, protocol
 
 
+@pytest.fixture(scope="module")
+def shared_compile_cache(tmp_path_factory):
+    """One XLA compile cache for a module whose tests train the same cell again and again (in this process
+    and in the processes they start): a hit is the executable a fresh compile gives
+    (cgcivl.train.use_compile_cache). Only where programs repeat: writing each entry costs more than it
+    saves in a module whose programs differ (tests/test_agents.py: 116 s without, 147 s with)."""
+    import jax
+    from jax.experimental.compilation_cache import compilation_cache
+
+    directory = str(tmp_path_factory.mktemp("xla-cache"))
+    before = os.environ.get("JAX_COMPILATION_CACHE_DIR")
+    os.environ["JAX_COMPILATION_CACHE_DIR"] = directory
+    jax.config.update("jax_compilation_cache_dir", directory)
+    compilation_cache.reset_cache()
+    yield directory
+    jax.config.update("jax_compilation_cache_dir", None)
+    compilation_cache.reset_cache()
+    if before is None:
+        del os.environ["JAX_COMPILATION_CACHE_DIR"]
+    else:
+        os.environ["JAX_COMPILATION_CACHE_DIR"] = before
+
+
 def chain_dataset(num_trajectories: int, length: int, dim: int = 1, seed: int = 0) -> dict:
     """Trajectories walking right along a chain of states 0..length-1 (state i encoded as i / length), in
     the dict form `ogbench.utils.load_dataset(..., compact_dataset=False)` returns."""

@@ -18,6 +18,8 @@ from cgcivl import train as T
 from conftest import REPO
 from test_train import CELL, OUTPUTS, tiny_hp
 
+pytestmark = pytest.mark.usefixtures("shared_compile_cache")  # the same cell trains several times
+
 
 def long_hp():
     return {**tiny_hp(), "train_steps": 400, "eval_interval": 200}

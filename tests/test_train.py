@@ -7,6 +7,8 @@ import pytest
 from cgcivl import config as C
 from cgcivl import train as T
 
+pytestmark = pytest.mark.usefixtures("shared_compile_cache")  # the same cell trains several times
+
 
 def tiny_hp(method="gcivl"):
     cfg = C.load("config/smoke.yaml")
