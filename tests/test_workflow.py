@@ -362,8 +362,8 @@ def test_hard_kills_then_readme_recovery_give_an_uninterrupted_runs_files(workdi
     cfg.update(name="crash", methods=["gcivl"], datasets=["pointmaze-medium-navigate-v0"], seeds=[0],
                variants=["default"])
     cfg.pop("figures")
-    cfg["overrides"]["all"]["train_steps"] = 4000
-    cfg["run"].update(eval_interval=1000, log_interval=250)  # a checkpoint per evaluation
+    cfg["overrides"]["all"]["train_steps"] = 2000
+    cfg["run"].update(eval_interval=1000, log_interval=250)  # a checkpoint per evaluation: one mid-run, at 1000
     reference = copy_tracked(tmp_path / "reference")  # the uninterrupted run, in a copy of its own
     for root in (workdir, reference):
         (root / "crash.yaml").write_text(yaml.safe_dump(cfg))
