@@ -179,6 +179,10 @@ def test_actions_shape_bounds_and_determinism(method):
         assert a.shape == (7, 3) and float(jnp.abs(a).max()) <= 1.0
     a0 = agent.act(state.params, obs, obs, jax.random.PRNGKey(1), 0.0)
     np.testing.assert_array_equal(a0, agent.act(state.params, obs, obs, jax.random.PRNGKey(2), 0.0))
+    # evaluation (temperature 0) draws no noise at all; a temperature above 0 does
+    program = lambda t: jax.jit(lambda p, o, g: agent.act(p, o, g, jax.random.PRNGKey(1), t)).lower(  # noqa: E731
+        state.params, obs, obs).as_text()
+    assert "threefry" not in program(0.0) and "threefry" in program(1.0)
 
 
 @pytest.mark.parametrize("method,actor_loss", [("gciql", "awr"), ("qrl", "awr"), ("crl", "awr")])

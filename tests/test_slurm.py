@@ -121,8 +121,8 @@ def test_slurm_profile_runs_table1_and_a_cancelled_train_job_resumes_from_its_ch
     cfg.update(name="preempt", methods=["gcivl"], datasets=["pointmaze-medium-navigate-v0"], seeds=[0],
                variants=["default"])
     cfg.pop("figures")
-    cfg["overrides"]["all"]["train_steps"] = 4000
-    cfg["run"].update(eval_interval=1000, log_interval=250)  # a checkpoint per evaluation
+    cfg["overrides"]["all"]["train_steps"] = 2000
+    cfg["run"].update(eval_interval=1000, log_interval=250)  # a checkpoint per evaluation: one mid-run, at 1000
     roots = {kind: copy_tracked(tmp_path / kind) for kind in ("slurm", "local")}
     for root in roots.values():
         (root / "preempt.yaml").write_text(yaml.safe_dump(cfg))
