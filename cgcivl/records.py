@@ -116,6 +116,14 @@ class Records:
         return committed.exists() and (json.loads(committed.read_text()).get("protocol")
                                        == C.dataset_protocol(self.config, dataset, str(self.results)))
 
+    def sidecar_records_made(self, dataset: str) -> bool:
+        """Whether the committed sidecar stands and describes the dataset made here, file for file (sha256).
+        The same seeded protocol gives the same bytes on one kind of CPU, not across kinds (BENCHMARKS.md,
+        "Dataset generation"): a dataset collected again elsewhere has a record of its own."""
+        files = lambda path: {name: f["sha256"] for name, f in json.loads(path.read_text()).get("files", {}).items()}  # noqa: E731
+        made = self.sidecar_path(dataset)
+        return self.sidecar_stands(dataset) and made.exists() and files(made) == files(self.committed_sidecar(dataset))
+
     def expert_stands(self, kind: str) -> bool:
         committed = self.committed_expert(kind)
         return committed.exists() and json.loads(committed.read_text()).get("hyperparameters") == C.expert_train_hp(
@@ -180,14 +188,6 @@ def portable_record(record: dict, root) -> dict:
     return {**record, "dataset_path": portable.as_posix()}
 
 
-def _same_files(sidecar: Path, other: Path) -> bool:
-    """Whether two dataset sidecars describe the same files (each file's sha256). The same seeded protocol
-    gives the same bytes on one kind of CPU, not across kinds (BENCHMARKS.md, "Dataset generation"): a
-    dataset collected again elsewhere has a record of its own."""
-    files = lambda path: {name: f["sha256"] for name, f in json.loads(path.read_text()).get("files", {}).items()}  # noqa: E731
-    return files(sidecar) == files(other)
-
-
 def export(records: Records, cells: list[C.Cell], overwrite: bool = False) -> list[Path]:
     """Write the committed records of every finished run of `cells` under results/ (its rows, run.json,
     value analysis and value maps), of their datasets' sidecars and of their experts. Records that already
@@ -217,7 +217,7 @@ def export(records: Records, cells: list[C.Cell], overwrite: bool = False) -> li
             write(records.committed_value_map(cell, task), lambda out: _copy(made, out))
     for dataset in sorted({cell.dataset for cell in cells}):
         made, committed = records.sidecar_path(dataset), records.committed_sidecar(dataset)
-        if made.exists() and (overwrite or not records.sidecar_stands(dataset) or not _same_files(made, committed)):
+        if made.exists() and (overwrite or not records.sidecar_records_made(dataset)):
             write(committed, lambda out: _copy(made, out))
     for kind in sorted({C.expert_kind(cell.dataset) for cell in cells} - {None}):
         made = records.expert_dir(kind)

@@ -13,12 +13,11 @@ import pytest  # noqa: E402
 REPO = Path(__file__).resolve().parent.parent
 # Run first: under pytest-xdist (pyproject.toml) files go to workers in collection order, so the module that
 # takes most of the suite's time starts at once on one worker instead of last on a machine gone idle.
-SLOWEST_FIRST = ("test_workflow",)
+SLOWEST_MODULE = "test_workflow"
 
 
 def pytest_collection_modifyitems(config, items):
-    rank = {name: i for i, name in enumerate(SLOWEST_FIRST)}
-    items.sort(key=lambda item: rank.get(item.module.__name__, len(rank)))  # stable: files keep their order
+    items.sort(key=lambda item: item.module.__name__ != SLOWEST_MODULE)  # stable: files keep their order
 
 
 @pytest.fixture(scope="session")

@@ -39,12 +39,11 @@ def trace(cfg: dict, dataset: str, data_path, seed: int = 0, every: int = 5000, 
     """Train the CRL cell of `dataset` and seed `seed` in `cfg` for its train_steps; one row per reading
     and goal set (`actor_goals`: the actor's own goal sampling; `random_goals`: dataset states)."""
     import jax
-    import jax.numpy as jnp
 
     from cgcivl import config as C
     from cgcivl import sampling
-    from cgcivl.agents import batch_spec, make_agent
-    from cgcivl.train import train_chunk
+    from cgcivl.agents import batch_spec
+    from cgcivl.analysis import in_process_trainer
 
     cell = C.Cell("crl", dataset, "default", seed)
     hp = C.resolve(cfg, cell)
@@ -53,22 +52,20 @@ def trace(cfg: dict, dataset: str, data_path, seed: int = 0, every: int = 5000, 
     if every < 1 or hp["train_steps"] % every:
         raise ValueError(f"crl_floor: every {every}: allowed a positive divisor of train_steps {hp['train_steps']}")
     data = sampling.load(data_path)
-    agent = make_agent("crl", hp, action_dim=data.actions.shape[-1])
-    state = agent.init(jax.random.PRNGKey(seed), data.observations[:1], data.observations[:1])
-    spec = batch_spec(agent)
-    chunk = jax.jit(lambda s, k: train_chunk(agent, spec, every, s, k, data))
-    probe = sampling.sample_batch(jax.random.PRNGKey(10_000 + seed), data, dataclasses.replace(spec, batch_size=rows))
+    agent, state, chunk = in_process_trainer("crl", hp, data, every, seed)
+    probe = sampling.sample_batch(jax.random.PRNGKey(10_000 + seed), data,
+                                  dataclasses.replace(batch_spec(agent), batch_size=rows))
     random_goals = data.observations[jax.random.randint(jax.random.PRNGKey(20_000 + seed), (rows,), 0,
                                                         data.observations.shape[0])]
 
     @jax.jit
     def min_logits(params, goals):
-        mean, _ = agent.actor_net.apply({"params": params["actor"]}, probe["observations"], goals)
-        return agent.critic(params["critic"], probe["observations"], goals, jnp.clip(mean, -1, 1))[0].min(0)
+        actions = agent.act(params, probe["observations"], goals, jax.random.PRNGKey(0), 0.0)  # evaluation's action
+        return agent.critic(params["critic"], probe["observations"], goals, actions)[0].min(0)
 
     key, out = jax.random.PRNGKey(seed + 1), []
     for step in range(every, hp["train_steps"] + 1, every):
-        state, key, _ = chunk(state, key)
+        state, key, _ = chunk(state, key, data)
         for name, goals in (("actor_goals", probe["actor_goals"]), ("random_goals", random_goals)):
             out.append({"dataset": dataset, "seed": seed, "step": step, "goals": name,
                         **floor_readings(min_logits(state.params, goals))})

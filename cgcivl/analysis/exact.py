@@ -29,7 +29,6 @@ What the paper claims of each part (Section 4), checked by `claims`:
 from __future__ import annotations
 
 import argparse
-import functools
 import sys
 from pathlib import Path
 
@@ -189,13 +188,10 @@ def train_values(method: str, hp: dict, steps: int, seed: int = 0, copies: int =
     import jax.numpy as jnp
 
     from cgcivl import sampling
-    from cgcivl.agents import batch_spec, make_agent
-    from cgcivl.train import train_chunk
+    from cgcivl.analysis import in_process_trainer
 
     data = sampling.from_ogbench(dataset(copies))
-    agent = make_agent(method, hp, action_dim=1)
-    state = agent.init(jax.random.PRNGKey(seed), data.observations[:1], data.observations[:1])
-    chunk = jax.jit(functools.partial(train_chunk, agent, batch_spec(agent), steps))
+    agent, state, chunk = in_process_trainer(method, hp, data, steps, seed)
     state, _, metrics = chunk(state, jax.random.PRNGKey(seed + 1), data)
     if float(metrics["params_finite"]) != 1.0:
         raise RuntimeError(f"{method} diverged on the exact problem")
