@@ -21,6 +21,11 @@ from cgcivl import io
 
 
 RUN_KEYS = ["method", "dataset", "variant", "seed"]  # what names a run
+# Decimals of a percent kept of a success rate: the precision of the committed records (cgcivl.records
+# writes %.4f). Rounding here makes equal rates equal whatever order their means were summed in (7.999...
+# and 8.0 would be no tie for table1_claims' probabilities), and a render from runs the same as one from
+# their records.
+SUCCESS_DECIMALS = 4
 EVAL_COLUMNS = RUN_KEYS + ["step", "task_id", "episode", "success", "episode_length"]
 
 
@@ -40,7 +45,7 @@ def load_evals(paths) -> pd.DataFrame:
 
 def final_successes(evals: pd.DataFrame, final_evals: int) -> pd.DataFrame:
     """One row per run: method, dataset, variant, seed, success (percent)."""
-    rows = [{**dict(zip(RUN_KEYS, k)), "success": 100.0 * final_success(g, final_evals)}
+    rows = [{**dict(zip(RUN_KEYS, k)), "success": round(100.0 * final_success(g, final_evals), SUCCESS_DECIMALS)}
             for k, g in evals.groupby(RUN_KEYS, sort=True)]
     return pd.DataFrame(rows, columns=RUN_KEYS + ["success"])
 
@@ -49,7 +54,7 @@ def run_curves(evals: pd.DataFrame) -> pd.DataFrame:
     """One row per (run, evaluation step): success in percent, tasks weighted equally."""
     keys = [*RUN_KEYS, "step"]
     per_task = evals.groupby(keys + ["task_id"])["success"].mean()
-    return (100.0 * per_task.groupby(keys).mean()).rename("success").reset_index()
+    return (100.0 * per_task.groupby(keys).mean()).round(SUCCESS_DECIMALS).rename("success").reset_index()
 
 
 def seed_stats(curves: pd.DataFrame) -> pd.DataFrame:

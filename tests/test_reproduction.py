@@ -105,3 +105,22 @@ def test_a_previous_table_that_is_not_a_file_stops_the_config():
     cfg["report"]["previous"] = {"table1": "paper_figs/default/none.csv", "label": "x"}
     with pytest.raises(C.ConfigError, match="report.previous.table1: 'paper_figs/default/none.csv' is not a file here"):
         C.check_semantics(cfg)
+
+
+def test_equal_success_rates_summed_in_other_orders_are_equal_and_tie():
+    """Two runs' per-task rates of one scene seed pair (10 episodes, 5 tasks, the last 2 evaluations) whose
+    final success is 8% for both; summed unrounded, one is 7.999999999999999 and P(X > Y) counts no tie."""
+    from cgcivl.report.stats import probability_of_improvement
+    from cgcivl.results import final_successes
+
+    rates = {"a": [0.0, 0.0, 0.0, 0.0, 0.0, 0.7, 0.0, 0.1, 0.0, 0.0],
+             "b": [0.2, 0.0, 0.0, 0.0, 0.0, 0.4, 0.2, 0.0, 0.0, 0.0]}
+    rows = [{"method": m, "dataset": "d", "variant": "default", "seed": 0, "step": 1000 * (1 + i // 5),
+             "task_id": 1 + i % 5, "episode": e, "success": float(e < round(10 * r)), "episode_length": 1}
+            for m, rs in rates.items() for i, r in enumerate(rs) for e in range(10)]
+    evals = pd.DataFrame(rows)
+    finals = final_successes(evals, 2).set_index("method").success
+    assert finals["a"] == finals["b"] == 8.0
+    assert probability_of_improvement([[finals["a"]]], [[finals["b"]]])[0] == 0.5
+    curve = run_curves(evals).set_index(["method", "step"]).success
+    assert curve["a", 2000] == 16.0 and curve["b", 2000] == 12.0
