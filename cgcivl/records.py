@@ -37,7 +37,7 @@ import yaml
 from cgcivl import config as C
 from cgcivl import io
 from cgcivl.report.provenance import run_record, runs_frame
-from cgcivl.results import RUN_KEYS, final_successes, load_evals, run_curves
+from cgcivl.results import RUN_KEYS, SUCCESS_DECIMALS, final_successes, load_evals, run_curves
 
 
 @dataclass(frozen=True)
@@ -172,7 +172,7 @@ def write_run_rows(eval_path, final_evals: int, out) -> pd.DataFrame:
     curve = run_curves(evals).rename(columns={"success": "success_at_step"})
     rows = curve.merge(summary, on=RUN_KEYS, how="left", validate="many_to_one")
     with io.atomic_path(Path(out)) as tmp:
-        rows.to_csv(tmp, index=False, float_format="%.4f")
+        rows.to_csv(tmp, index=False, float_format=f"%.{SUCCESS_DECIMALS}f")
     return rows
 
 
