@@ -18,7 +18,8 @@ the protocol the config gives the dataset; an expert's record: the settings it g
 without standing records is trained; records that do not stand are left alone and read by nothing.
 
     python -m cgcivl.records export --configfile F   write the records of the finished work under results/
-    python -m cgcivl.records check --configfile F    which runs have standing records, which are stale
+    python -m cgcivl.records check --configfile F    which runs have standing records, which are stale, and
+                                                     which were trained on another draw of their dataset
 
 `--method/--dataset/--variant/--seed` pick runs; `--into DIR` keeps records elsewhere (a set of re-runs of
 runs already recorded, say, which must not replace them).
@@ -123,6 +124,18 @@ class Records:
         files = lambda path: {name: f["sha256"] for name, f in json.loads(path.read_text()).get("files", {}).items()}  # noqa: E731
         made = self.sidecar_path(dataset)
         return self.sidecar_stands(dataset) and made.exists() and files(made) == files(self.committed_sidecar(dataset))
+
+    def trained_on_another_draw(self, cell: C.Cell) -> bool:
+        """Whether the cell's committed run.json names another training file (its `dataset_sha256`) than the
+        dataset's sidecar that reports read: a row whose runs read two draws of one protocol (collected on two
+        kinds of CPU) is not one experiment. A record older than `dataset_sha256`, or a dataset without a
+        sidecar, cannot tell, and is not flagged."""
+        run, sidecar = self.committed_run_json(cell), self.sidecar(cell.dataset)
+        if not (run.exists() and sidecar.exists()):
+            return False
+        trained_on = json.loads(run.read_text()).get("dataset_sha256")
+        recorded = json.loads(sidecar.read_text()).get("files", {}).get(f"{cell.dataset}.npz", {}).get("sha256")
+        return None not in (trained_on, recorded) and trained_on != recorded
 
     def expert_stands(self, kind: str) -> bool:
         committed = self.committed_expert(kind)
@@ -235,12 +248,15 @@ def _copy(source: Path, out: Path) -> None:
 def check(records: Records, cells: list[C.Cell]) -> dict[str, list[str]]:
     """Each of `cells` by the state of its committed records: `standing` (its rows stand for it), `stale`
     (rows written under other hyperparameters than the config now gives it), `missing` (no rows); and
-    `orphans`, committed copies of a run (run.json, analysis, value maps) whose rows do not stand."""
-    out = {"standing": [], "stale": [], "missing": [], "orphans": []}
+    `orphans`, committed copies of a run (run.json, analysis, value maps) whose rows do not stand; and
+    `other_draw`, standing runs trained on another file than their dataset's sidecar records."""
+    out = {"standing": [], "stale": [], "missing": [], "orphans": [], "other_draw": []}
     for cell in cells:
         name = _cell_dir(cell)
         if records.stands(cell):
             out["standing"].append(name)
+            if records.trained_on_another_draw(cell):
+                out["other_draw"].append(name)
             continue
         out["stale" if records.committed_rows(cell).exists() else "missing"].append(name)
         copies = [records.committed_run_json(cell), records.committed_analysis(cell),
@@ -295,10 +311,13 @@ def main(argv=None) -> int:
     state = check(records, cells)
     print(f"{len(cells)} runs: {len(state['standing'])} with standing records, {len(state['missing'])} without, "
           f"{len(state['stale'])} stale records, {len(state['orphans'])} copies without standing rows")
-    for kind in ("stale", "orphans"):
+    if state["other_draw"]:
+        print(f"{len(state['other_draw'])} standing records trained on another draw of their dataset than its "
+              "sidecar's (remove them to train them again on this one)")
+    for kind in ("stale", "orphans", "other_draw"):
         for path in state[kind]:
             print(f"  {kind}: {path}")
-    return 1 if state["stale"] or state["orphans"] else 0
+    return 1 if state["stale"] or state["orphans"] or state["other_draw"] else 0
 
 
 if __name__ == "__main__":

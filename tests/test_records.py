@@ -80,7 +80,7 @@ def test_export_writes_a_finished_runs_records_and_reports_read_them_once_the_ru
     assert records.rows(untrained) == records.eval_path(untrained)  # no records: trained
     assert check(records, [done, untrained]) == {"standing": ["qrl/pointmaze-medium-stitch-v0/default/seed0"],
                                                   "stale": [], "missing": ["qrl/pointmaze-medium-stitch-v0/default/seed1"],
-                                                  "orphans": []}
+                                                  "orphans": [], "other_draw": []}
     # Without report.records the same records are not read: every report reads results/.
     plain = Records(small_config(records=False), root=tmp_path)
     assert plain.rows(done) == plain.eval_path(done) and plain.sidecar(done.dataset) == plain.sidecar_path(done.dataset)
@@ -109,6 +109,25 @@ def test_records_of_other_hyperparameters_or_protocols_stand_for_nothing(tmp_pat
                               str(stale.committed_sidecar(cell.dataset))]
     assert state["orphans"] == [str(stale.committed_run_json(cell)), str(stale.committed_analysis(cell))]
     assert export(stale, [cell]) == []  # nothing finished under results/ to export
+
+
+def test_check_flags_standing_records_trained_on_another_draw_of_their_dataset(tmp_path):
+    # One protocol collected on two kinds of CPU gives two files: a row must not mix runs of both.
+    records = Records(small_config(), root=tmp_path)
+    old, new, unnamed = (C.Cell("qrl", "pointmaze-medium-stitch-v0", "default", s) for s in (0, 1, 2))
+    protocol = C.dataset_protocol(records.config, old.dataset, str(records.results))
+    sidecar = lambda sha: {"protocol": protocol, "files": {f"{old.dataset}.npz": {"sha256": sha}}}  # noqa: E731
+    for cell, sha in ((old, "aaa"), (new, "bbb"), (unnamed, None)):
+        finished_run(records, cell)
+        run = json.loads(records.run_json_path(cell).read_text())
+        if sha is not None:
+            io.save_json(records.run_json_path(cell), {**run, "dataset_sha256": sha})
+    io.save_json(records.sidecar_path(old.dataset), sidecar("bbb"))
+    export(records, [old, new, unnamed])
+    assert check(records, [old, new, unnamed])["other_draw"] == ["qrl/pointmaze-medium-stitch-v0/default/seed0"]
+    # Collected again here to the first draw's bytes: the sidecar reports read is the one made here.
+    io.save_json(records.sidecar_path(old.dataset), sidecar("aaa"))
+    assert check(records, [old, new, unnamed])["other_draw"] == ["qrl/pointmaze-medium-stitch-v0/default/seed1"]
 
 
 def test_a_committed_run_record_names_its_dataset_within_the_checkout_not_on_this_machine(tmp_path):
