@@ -121,9 +121,9 @@ class Records:
         """Whether the committed sidecar stands and describes the dataset made here, file for file (sha256).
         The same seeded protocol gives the same bytes on one kind of CPU, not across kinds (BENCHMARKS.md,
         "Dataset generation"): a dataset collected again elsewhere has a record of its own."""
-        files = lambda path: {name: f["sha256"] for name, f in json.loads(path.read_text()).get("files", {}).items()}  # noqa: E731
         made = self.sidecar_path(dataset)
-        return self.sidecar_stands(dataset) and made.exists() and files(made) == files(self.committed_sidecar(dataset))
+        return (self.sidecar_stands(dataset) and made.exists()
+                and _file_hashes(made) == _file_hashes(self.committed_sidecar(dataset)))
 
     def trained_on_another_draw(self, cell: C.Cell) -> bool:
         """Whether the cell's committed run.json names another training file (its `dataset_sha256`) than the
@@ -134,7 +134,7 @@ class Records:
         if not (run.exists() and sidecar.exists()):
             return False
         trained_on = json.loads(run.read_text()).get("dataset_sha256")
-        recorded = json.loads(sidecar.read_text()).get("files", {}).get(f"{cell.dataset}.npz", {}).get("sha256")
+        recorded = _file_hashes(sidecar).get(f"{cell.dataset}.npz")
         return None not in (trained_on, recorded) and trained_on != recorded
 
     def expert_stands(self, kind: str) -> bool:
@@ -171,6 +171,11 @@ class Records:
         """A run's other records stand in for its files while its rows do (a copy without rows stands for
         nothing); where the committed copy is missing, the run's own file is made (which trains the run)."""
         return self._pick(made, committed, lambda: committed.exists() and self.rows(cell) != self.eval_path(cell))
+
+
+def _file_hashes(sidecar: Path) -> dict[str, str]:
+    """A dataset sidecar's files by name: their sha256 when the dataset was made."""
+    return {name: f["sha256"] for name, f in json.loads(sidecar.read_text()).get("files", {}).items()}
 
 
 def _cell_dir(cell: C.Cell) -> str:

@@ -22,9 +22,9 @@ from cgcivl import io
 
 RUN_KEYS = ["method", "dataset", "variant", "seed"]  # what names a run
 # Decimals of a percent kept of a success rate, and the precision the committed records are written at
-# (cgcivl.records.write_run_rows). Rounding here makes equal rates equal whatever order their means were summed in (7.999...
-# and 8.0 would be no tie for table1_claims' probabilities), and a render from runs the same as one from
-# their records.
+# (cgcivl.records.write_run_rows). Rounding here makes equal rates equal whatever order their means were
+# summed in (7.999... and 8.0 would be no tie for table1_claims' probabilities), and a render from runs the
+# same as one from their records.
 SUCCESS_DECIMALS = 4
 EVAL_COLUMNS = RUN_KEYS + ["step", "task_id", "episode", "success", "episode_length"]
 
