@@ -4,7 +4,8 @@
     python benchmarks/bench.py --json           # one JSON record per measurement
     python benchmarks/bench.py --only agents    # one group: matmul, iqe, agents (steps/s, GFLOP/s, fraction of
                                             # the matmul peak), host (host fraction, NumPy-loop baseline,
-                                            # vmapped seeds), cgcivl (where its step goes), eval, generation
+                                            # vmapped seeds), cgcivl (where its step goes), eval, generation,
+                                            # expert (a locomotion expert's SAC update)
     python benchmarks/bench.py --sizes paper    # sizes: smoke, default (config.yaml's), paper
     python benchmarks/bench.py --only compare --sizes default --baseline COMMIT   # every agent's steps/s and
                                             # op count, this tree against the commit's, side by side
@@ -113,13 +114,18 @@ def size_label(size: str, hp: dict) -> str:
     return f"{size} (batch {hp['batch_size']}, value {hp.get('value_hidden_dims', '-')}, actor {hp['actor_hidden_dims']})"
 
 
+def xla_flops(fn, *args) -> float:
+    """XLA's count of floating-point operations of one call of `fn` on `args`."""
+    cost = jax.jit(fn).lower(*args).compile().cost_analysis()
+    cost = cost[0] if isinstance(cost, (list, tuple)) else cost
+    return float(cost.get("flops", float("nan")))
+
+
 def update_flops(agent, spec, state, data) -> float:
     """XLA's count of floating-point operations of one update (sampling included)."""
     def one(state, key):
         return agent.update(state, sampling.sample_batch(key, data, spec))
-    cost = jax.jit(one).lower(state, jax.random.PRNGKey(0)).compile().cost_analysis()
-    cost = cost[0] if isinstance(cost, (list, tuple)) else cost
-    return float(cost.get("flops", float("nan")))
+    return xla_flops(one, state, jax.random.PRNGKey(0))
 
 
 def bench_agent(method: str, size: str, data, steps: int, peak_gflops: float | None = None) -> list[dict]:
@@ -286,6 +292,46 @@ def bench_generation(workers: int = 2) -> list[dict]:
     finally:
         G.CHUNK_EPISODES = old
     return records
+
+
+def bench_expert_update(kinds=("ant", "humanoid")) -> list[dict]:
+    """A locomotion expert's SAC update (OGBench's sizes, `C.expert_hp`): ms per update of the compiled
+    chunk, XLA's GFLOP per update, and the env steps/s the updates alone allow (`update_every` env steps
+    per update): a bound on the expert's training rate, MuJoCo stepping not included."""
+    from cgcivl.data import sac
+
+    out = []
+    for kind in kinds:
+        hp = C.expert_hp({}, kind)
+        env = sac.make_xy_env(kind)
+        ob_dim, act_dim = env.observation_space.shape[0], env.action_space.shape[0]
+        env.close()
+        agent = sac.SAC(hp, ob_dim, act_dim)
+        n = hp["env_steps_per_chunk"] // hp["update_every"]
+
+        def transitions(rows: int) -> dict:  # zeros: an update costs the same on any values
+            widths = {"observations": ob_dim, "actions": act_dim, "next_observations": ob_dim}
+            return ({k: np.zeros((rows, w), np.float32) for k, w in widths.items()}
+                    | {"rewards": np.zeros(rows, np.float32), "masks": np.ones(rows, np.float32)})
+        buffer = sac.buffer_insert(sac.empty_buffer(4 * hp["batch_size"], ob_dim, act_dim),
+                                   transitions(hp["batch_size"]))
+        chunk = transitions(hp["env_steps_per_chunk"])  # one chunk of env steps, as training inserts
+        batch = jax.tree_util.tree_map(jnp.asarray, transitions(hp["batch_size"]))
+        state = agent.init(jax.random.PRNGKey(0))
+        gflop = xla_flops(agent.update, state, batch) / 1e9
+        train_chunk = sac.make_train_chunk(agent, n)
+        carry = {"state": state, "buffer": buffer}
+
+        def run(_):  # the chunk donates its state and buffer: carry them from call to call
+            carry["state"], carry["buffer"], info = train_chunk(carry["state"], carry["buffer"], chunk)
+            return info
+        ms = timeit(run, None) / n * 1e3
+        size = f"{kind}: batch {hp['batch_size']}, critic {hp['critic_hidden_dims']}, actor {hp['actor_hidden_dims']}"
+        out += [{"name": "expert_update_ms", "method": "sac", "size": size, "value": ms, "unit": "ms"},
+                {"name": "expert_update_gflop", "method": "sac", "size": size, "value": gflop, "unit": "GFLOP"},
+                {"name": "expert_env_steps_per_s", "method": "sac", "size": f"{size}, updates only",
+                 "value": hp["update_every"] * 1e3 / ms, "unit": "steps/s"}]
+    return out
 
 
 def untrained_expert(kind: str, out_dir: str) -> str:
@@ -528,7 +574,7 @@ def bench_memory() -> list[dict]:
     return out
 
 
-GROUPS = ("matmul", "iqe", "agents", "compare", "arrangement", "profile", "host", "cgcivl", "eval", "generation", "memory")
+GROUPS = ("matmul", "iqe", "agents", "compare", "arrangement", "profile", "host", "cgcivl", "eval", "generation", "expert", "memory")
 NEED_BASELINE = ("compare", "profile")  # without --baseline, `python benchmarks/bench.py` leaves them out
 
 
@@ -582,7 +628,7 @@ def main(argv=None) -> int:
                "host": lambda: bench_host(args.sizes),
                "cgcivl": lambda: [r for size in args.sizes for r in bench_cgcivl_breakdown(size)],
                "eval": lambda: [r for size in args.sizes for r in bench_eval(size=size) + bench_policy_call(size)],
-               "generation": bench_generation, "memory": bench_memory}
+               "generation": bench_generation, "expert": bench_expert_update, "memory": bench_memory}
     for group in groups:
         for rec in runners[group]():
             if args.json:

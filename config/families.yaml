@@ -3,7 +3,7 @@
 # OGBench's protocol for the datasets and its per-dataset hyperparameters for the baselines, the paper's for
 # CGCIVL (config/per_dataset.yaml). Rows: a stitch row of another robot (needs the ant expert, rule
 # `expert`), the paper's two largest manipulation margins, and a row where the paper's CGCIVL loses (a
-# control). Humanoid rows stay out: their expert is ~8 days of a 2-core CPU (README, "Locomotion experts").
+# control). Humanoid rows stay out: their expert is about a month of a 2-core CPU (README, "Locomotion experts").
 # Cost (estimated from measured rates, then measured): README, "Scales".
 #   snakemake --cores 2 table1 --configfile config/families.yaml     # Table 1 of these rows
 #   snakemake --cores 2 all --configfile config/families.yaml        # and learning curves, provenance, tables

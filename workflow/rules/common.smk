@@ -18,8 +18,10 @@ def dataset_expert(w):
 
 
 # used by experts.smk
-# Measured on a 2-core CPU (README): ant ~180 env steps/s, humanoid ~57 (update every 4, 1024x3 critic).
-EXPERT_CPU_STEPS_PER_S = {"ant": 180, "humanoid": 57}
+# Env steps/s on a 2-core CPU near the slow end of what its SAC updates allow (`python benchmarks/bench.py
+# --only expert`, BENCHMARKS.md: ant one 13.5-20 ms update per env step, humanoid one 246-308 ms update per
+# 4); a job's time limit is 1.5x the steps at that rate.
+EXPERT_CPU_STEPS_PER_S = {"ant": 49, "humanoid": 14}
 
 
 def expert_runtime_min(w):
