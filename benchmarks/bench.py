@@ -310,13 +310,11 @@ def bench_expert_update(kinds=("ant", "humanoid")) -> list[dict]:
         n = hp["env_steps_per_chunk"] // hp["update_every"]
 
         def transitions(rows: int) -> dict:  # zeros: an update costs the same on any values
-            widths = {"observations": ob_dim, "actions": act_dim, "next_observations": ob_dim}
-            return ({k: np.zeros((rows, w), np.float32) for k, w in widths.items()}
-                    | {"rewards": np.zeros(rows, np.float32), "masks": np.ones(rows, np.float32)})
+            return sac.empty_buffer(rows, ob_dim, act_dim).data
         buffer = sac.buffer_insert(sac.empty_buffer(4 * hp["batch_size"], ob_dim, act_dim),
                                    transitions(hp["batch_size"]))
         chunk = transitions(hp["env_steps_per_chunk"])  # one chunk of env steps, as training inserts
-        batch = jax.tree_util.tree_map(jnp.asarray, transitions(hp["batch_size"]))
+        batch = transitions(hp["batch_size"])
         state = agent.init(jax.random.PRNGKey(0))
         gflop = xla_flops(agent.update, state, batch) / 1e9
         train_chunk = sac.make_train_chunk(agent, n)
