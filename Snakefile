@@ -26,6 +26,12 @@ try:
     C.check_semantics(config)
 except C.ConfigError as err:
     sys.exit(f"error: {err}")
+from cgcivl.analysis.exact import check_variants  # noqa: E402
+
+try:
+    check_variants(config.get("exact", {}).get("variants") or [])
+except ValueError as err:
+    sys.exit(f"error: exact.variants: {err}")
 
 NAME = config["name"]
 RESULTS = f"results/{NAME}"

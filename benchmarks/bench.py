@@ -11,6 +11,8 @@
                                             # op count, this tree against the commit's, side by side
     python benchmarks/bench.py --only arrangement --sizes default   # seed-steps/s of the machine: jobs side by
                                             # side x seeds vmapped per job x pinned to a core each or not
+    python benchmarks/bench.py --only cells --configfile F   # each cell of a config: steps/s as its jobs run
+                                            # (two side by side, a core each) and its training hours
     python benchmarks/bench.py --only profile --sizes default --baseline COMMIT   # the 2-core default
                                             # profile's seed-steps/s, the commit's code as the default run
                                             # trained it against this tree's as it trains now
@@ -473,6 +475,35 @@ def bench_arrangements(sizes, methods=None) -> list[dict]:
     return out
 
 
+def cell_chunk_steps(hp: dict) -> int:
+    """Updates per timed chunk for a cell: the paper's chunk where the batch or a network is larger than the
+    default size's, the default's otherwise."""
+    widest = max(max(hp.get(k) or [0]) for k in ("value_hidden_dims", "actor_hidden_dims"))
+    return CHUNK_STEPS["paper"] if hp["batch_size"] > 128 or widest > 128 else CHUNK_STEPS["default"]
+
+
+def bench_cells(configfile: str, methods=None) -> list[dict]:
+    """Training steps/s of each (method, variant) a config runs (its first dataset and seed), measured as the
+    config's jobs run: two probes of the cell side by side, each pinned to a core of its own, each timing one
+    10 s window after both have compiled; and the hours its train_steps take at that rate (evaluation
+    excluded). The estimate a long screen's cells are planned by (BENCHMARKS.md, "Cells of a config")."""
+    cfg = C.load(configfile)
+    cores = sorted(os.sched_getaffinity(0))
+    pins = [[cores[j % len(cores)]] for j in range(2)]
+    out, seen = [], set()
+    for cell in C.cells(cfg):
+        if (cell.method, cell.variant) in seen or (methods and cell.method not in methods):
+            continue
+        seen.add((cell.method, cell.variant))
+        hp = C.resolve(cfg, cell)
+        rate = run_together(REPO_ROOT, cell.method, hp, cell_chunk_steps(hp), 1, pins) / len(pins)
+        size = f"{size_label(cfg['name'] + ' ' + cell.variant, hp)}, two jobs side by side, one core each"
+        out += [{"name": "cell_steps_per_s", "method": cell.method, "size": size, "value": rate, "unit": "steps/s"},
+                {"name": "cell_train_hours", "method": cell.method, "size": f"{size}, {hp['train_steps']:,} steps",
+                 "value": hp["train_steps"] / rate / 3600, "unit": "h"}]
+    return out
+
+
 def bench_profile(sizes, baseline: str, methods=None) -> list[dict]:
     """The 2-core default profile's throughput, before and now, per agent: `baseline`'s code as the
     default run trained it (two jobs side by side, each free to use every core) against this tree's as
@@ -572,8 +603,10 @@ def bench_memory() -> list[dict]:
     return out
 
 
-GROUPS = ("matmul", "iqe", "agents", "compare", "arrangement", "profile", "host", "cgcivl", "eval", "generation", "expert", "memory")
+GROUPS = ("matmul", "iqe", "agents", "compare", "arrangement", "profile", "host", "cgcivl", "eval", "generation", "expert",
+          "memory", "cells")
 NEED_BASELINE = ("compare", "profile")  # without --baseline, `python benchmarks/bench.py` leaves them out
+NEED_CONFIG = ("cells",)  # and without --configfile, these
 
 
 def render_markdown(records: list[dict]) -> str:
@@ -597,13 +630,17 @@ def main(argv=None) -> int:
     parser.add_argument("--baseline", help="the commit `compare` and `profile` measure this tree against")
     parser.add_argument("--methods", nargs="+", default=None,
                         help="agents for compare, profile (default: all) and arrangement (default: 4)")
+    parser.add_argument("--configfile", help="the config whose cells `cells` measures")
     parser.add_argument("--render", metavar="JSONL", help="print the records of a --json run as markdown tables")
     args = parser.parse_args(argv)
     if args.render:
         with open(args.render) as f:
             print(render_markdown([json.loads(line) for line in f if line.strip()]))
         return 0
-    groups = args.only or [g for g in GROUPS if g not in NEED_BASELINE or args.baseline]
+    groups = args.only or [g for g in GROUPS if (g not in NEED_BASELINE or args.baseline)
+                           and (g not in NEED_CONFIG or args.configfile)]
+    if args.configfile is None and "cells" in groups:
+        parser.error("--only cells measures a config's cells: give --configfile F")
     if args.baseline is None and (missing := [g for g in groups if g in NEED_BASELINE]):
         parser.error(f"--only {' '.join(missing)} measures this tree against a commit: give --baseline COMMIT "
                      "(BENCHMARKS.md names the commits it compared)")
@@ -626,7 +663,8 @@ def main(argv=None) -> int:
                "host": lambda: bench_host(args.sizes),
                "cgcivl": lambda: [r for size in args.sizes for r in bench_cgcivl_breakdown(size)],
                "eval": lambda: [r for size in args.sizes for r in bench_eval(size=size) + bench_policy_call(size)],
-               "generation": bench_generation, "expert": bench_expert_update, "memory": bench_memory}
+               "generation": bench_generation, "expert": bench_expert_update, "memory": bench_memory,
+               "cells": lambda: bench_cells(args.configfile, args.methods)}
     for group in groups:
         for rec in runners[group]():
             if args.json:

@@ -223,12 +223,15 @@ def export(records: Records, cells: list[C.Cell], overwrite: bool = False) -> li
     for cell in cells:
         if not (records.eval_path(cell).exists() and records.run_json_path(cell).exists()):
             continue  # not finished (or not trained here)
-        if records.stands(cell) and not overwrite:
+        analysed = records.analysis_path(cell).exists()
+        if records.stands(cell) and not overwrite:  # its value analysis may have finished after its rows
+            if analysed and not records.committed_analysis(cell).exists():
+                write(records.committed_analysis(cell), lambda out: _copy(records.analysis_path(cell), out))
             continue
         write(records.committed_rows(cell), lambda out: write_run_rows(records.eval_path(cell), final_evals, out))
         run = json.loads(records.run_json_path(cell).read_text())
         write(records.committed_run_json(cell), lambda out: io.save_json(out, portable_record(run, records.root)))
-        if records.analysis_path(cell).exists():
+        if analysed:
             write(records.committed_analysis(cell), lambda out: _copy(records.analysis_path(cell), out))
         for made in sorted(records.value_map_path(cell, "*").parent.glob("task*.parquet")):
             task = made.stem.removeprefix("task")

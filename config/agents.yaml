@@ -180,7 +180,7 @@ cgcivl:
   rho: 1.0                  # Eq. 13's alignment weight: as heavy as the TD term (rho 0.1 was less accurate)
   penalty_phi: linear       # phi(V) = V, Eq. 12 literally; with the bounded V_d its gradient on d, eta gamma^d
                             #   ln(1/gamma), already fades for far pairs (softplus: s softplus(o + V / s))
-  penalty_phi_scale: 100.0  # s, o: read only when penalty_phi is softplus
+  penalty_phi_scale: 100.0  # s, o: read only when penalty_phi is softplus (s: the cap of convex_distance)
   penalty_phi_offset: 5.0
   distill_mask_low: -0.5    # a symmetric dead zone on V_v - V_d (Appendix C.2's range): pairs within half a
   distill_mask_high: 0.5    #   step are not distilled; one-sided [0, 1] biased V_d low and ratcheted V_v down
@@ -190,6 +190,7 @@ cgcivl:
   distill_eps: 0.1          #   (a Lagrange multiplier holds it, as QRL's; read only when constrained)
   split_by_trajectory: false  # true: distil on in-trajectory pairs only, align V_v on cross-trajectory ones only
   policy_value: theta_v     # advantages for Eq. 14/15 from V_theta_v (Section 4.3.2), or theta_d
+  td_bootstrap: target      # V_k of Eq. 11/13 (unnamed in the paper): theta_v's Polyak target, as HIQL's, or theta_d
   flat_alpha: 10.0          # `nohf`'s flat AWR temperature: GCIVL's (OGBench's tuned value for the same advantage)
   hierarchical: true        # false = the `nohf` ablation
   quasimetric_distillation: true  # false = the `noqd` ablation

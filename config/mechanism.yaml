@@ -40,8 +40,11 @@ analysis:                   # Section 3 pairs: 200 sources x 32 goals per datase
   seed: 0
   floor_margin: 5.0
   tie_steps: 1.0
-exact:                      # the exact small problem (rule exact_problem): every reading, 3 seeds
+exact:                      # the exact small problem (rule exact_problem): the mechanism's readings, 3 seeds
   steps: 6000
   seeds: [0, 1, 2]
+  variants: [td_alone, penalty_on_v, quasimetric_no_penalty, cgcivl, penalty_on_v_eta0.001, cgcivl_eta0.001,
+             penalty_on_v_eta0.003, cgcivl_eta0.003, penalty_on_v_strong_eta, cgcivl_strong_eta, constrained, split,
+             split_strong_eta, split_constrained]
 report:
   records: true             # reports read the committed records under paper_figs/mechanism/ (cgcivl.records)

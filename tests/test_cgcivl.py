@@ -24,8 +24,23 @@ def test_penalty_phi_is_increasing_convex_and_matches_formula():
     np.testing.assert_allclose(phi[-1], 100 * np.log1p(np.exp(5 + 0.5)), rtol=1e-5)
     assert (np.diff(phi) > 0).all() and (np.diff(phi, 2) > -1e-4).all()
     np.testing.assert_array_equal(penalty_phi(v, "linear", 100.0, 5.0), v)
-    with pytest.raises(ValueError, match="allowed 'softplus', 'linear'"):
+    with pytest.raises(ValueError, match="allowed \\['softplus', 'linear', 'convex_distance'\\]"):
         penalty_phi(v, "cubic", 1.0, 0.0)
+
+
+def test_convex_distance_phi_pushes_far_pairs_harder_up_to_its_cap():
+    """'convex_distance' on V = -d: minus (d + d^2 / (2 cap)) up to the cap, constant beyond: the push on d
+    (minus the gradient in V) is 1 + d / cap, rising with d, and 0 past the cap."""
+    cap = 10.0
+    d = jnp.array([0.0, 2.0, 5.0, 10.0, 30.0])
+    phi = np.asarray(penalty_phi(-d, "convex_distance", cap, 0.0))
+    np.testing.assert_allclose(phi, [0.0, -(2 + 0.2), -(5 + 1.25), -(10 + 5), -(10 + 5)], rtol=1e-6)
+    push = np.asarray(jax.vmap(jax.grad(lambda x: penalty_phi(-x, "convex_distance", cap, 0.0)))(d.at[0].set(1e-3)))
+    np.testing.assert_allclose(-push[:3], [1.0001, 1.2, 1.5], rtol=1e-6)  # d/dd of -phi: the penalty's push on d
+    assert push[-1] == 0.0
+    v = jnp.linspace(-9.0, 0.0, 50)  # increasing in V, concave in V (convex in d) below the cap
+    phi_v = np.asarray(penalty_phi(v, "convex_distance", cap, 0.0))
+    assert (np.diff(phi_v) > 0).all() and (np.diff(phi_v, 2) < 1e-5).all()
 
 
 def test_distillation_loss_masks_the_band():
@@ -151,12 +166,14 @@ def test_regression_is_the_recorded_form_and_keeps_the_recorded_config_hash():
     existed (the committed records of CGCIVL's runs carry it); another value changes it."""
     cfg = C.load(REPO / "config" / "config.yaml")
     hp = C.resolve(cfg, C.Cell("cgcivl", "pointmaze-large-stitch-v0", "default", 0))
-    assert {k: hp[k] for k in C.ADDED_KEYS} == {"distill_form": "regression", "distill_eps": 0.1, "split_by_trajectory": False}
+    assert {k: hp[k] for k in C.ADDED_KEYS} == {"distill_form": "regression", "distill_eps": 0.1, "split_by_trajectory": False,
+                                                "td_bootstrap": "target"}
     before = {k: v for k, v in hp.items() if k not in C.ADDED_KEYS}
     assert C.config_hash(hp) == C.digest(before)
     assert C.config_hash({**hp, "distill_form": "constrained"}) != C.config_hash(hp)
     assert C.config_hash({**hp, "distill_eps": 0.2}) != C.config_hash(hp)
     assert C.config_hash({**hp, "split_by_trajectory": True}) != C.config_hash(hp)
+    assert C.config_hash({**hp, "td_bootstrap": "theta_d"}) != C.config_hash(hp)
     with pytest.raises(ValueError, match="distill_form 'hard': allowed"):
         make_agent("cgcivl", {**hp, "distill_form": "hard"}, action_dim=2)
     # a config can choose the readings, and only CGCIVL's records gain the keys
@@ -180,6 +197,25 @@ def test_td_targets_read_the_online_phi():
     for o, m, t in [(0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)]:
         expected = sum(0.5 * (-1 + 2 * c + o / 2 - t / 2 + m) ** 2 for c in (1.0, 2.0))
         assert losses(agent, batch, goal_rep=o, mlp=m, target_mlp=t)[1]["td_loss"] == pytest.approx(expected)
+
+
+def test_td_bootstrapped_from_theta_d_regresses_onto_v_d():
+    """`td_bootstrap: theta_d`: both twins regress onto r + gamma m V_d(s', g) (no gradient into theta_d), so
+    theta_d's offset moves the TD loss and the target MLP's does not."""
+    agent = stubbed_agent(discount=0.5, expectile=0.5, rho=0.0, eta=0.0, td_bootstrap="theta_d")
+    batch = hand_batch(**TWO_ROWS)
+    # V_d(s', g) = -2 |g - s'| - p: row 0 s' = 1 = g -> -p, q = -1 - p / 2; row 1 mask 0 -> q = 0.
+    # V_v(s, g) = -|g - s| (1, 2): row 0 (-1, -2), row 1 (0, 0); expectile 0.5 weighs each by 0.5.
+    for p, t in [(0.0, 0.0), (1.0, 0.0), (1.0, 5.0)]:
+        params = {"goal_rep": 0.0, "value": 0.0, "dist": p}
+        _, info = agent.total_loss(params, {"value": t}, batch, jax.random.PRNGKey(0))
+        expected = sum(0.5 * (-1 - p / 2 + c) ** 2 / 2 for c in (1.0, 2.0))
+        assert float(info["td_loss"]) == pytest.approx(expected)
+    td_grad = jax.grad(lambda q: agent.total_loss(q, {"value": 0.0}, batch, jax.random.PRNGKey(0))[1]["td_loss"])(
+        {"goal_rep": 0.0, "value": 0.0, "dist": 0.0})
+    assert float(td_grad["dist"]) == 0.0 and float(td_grad["value"]) != 0.0
+    with pytest.raises(ValueError, match="td_bootstrap 'theta_d' needs quasimetric_distillation"):
+        make_agent("cgcivl", small_hp("cgcivl", td_bootstrap="theta_d", quasimetric_distillation=False), action_dim=1)
 
 
 def test_value_diagnostics_by_goal_set():

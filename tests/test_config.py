@@ -13,7 +13,7 @@ def smoke():
     return yaml.safe_load((REPO / "config" / "smoke.yaml").read_text())
 
 
-@pytest.mark.parametrize("name", ["config.yaml", "smoke.yaml", "paper.yaml", "long.yaml"])
+@pytest.mark.parametrize("name", ["config.yaml", "smoke.yaml", "paper.yaml", "long.yaml", "scale_or_reading.yaml"])
 def test_every_config_file_is_valid(name):
     cfg = C.load(REPO / "config" / name)
     assert C.cells(cfg)
@@ -235,7 +235,7 @@ def test_a_sweep_point_is_the_same_variant_built_from_data_or_named():
     assert {c.variant: C.resolve(cfg, c)["eta"] for c in C.figure_cells(cfg, "fig5")} == eta_of
 
 
-@pytest.mark.parametrize("name", ["smoke", "config", "paper", "long", "families", "mechanism"])
+@pytest.mark.parametrize("name", ["smoke", "config", "paper", "long", "families", "mechanism", "scale_or_reading"])
 def test_every_planned_variant_parses_back_from_its_name(name):
     """What lets a cell carry only its variant's name: every variant a config plans, its figures' sweep
     points included, is the Variant its name parses to."""
@@ -245,6 +245,38 @@ def test_every_planned_variant_parses_back_from_its_name(name):
     planned = [C.parse_variant(v, cfg) for v in cfg["variants"]]
     planned += [v for fig in cfg.get("figures") or {} for v in figure_variants(cfg, fig)]
     assert planned and all(C.parse_variant(v.name, cfg) == v for v in planned)
+
+
+def test_a_named_variant_sets_keys_per_method_and_runs_its_own_seeds():
+    """`method_overrides` after the variant's common overrides, per method; `seeds` a subset of the config's
+    (the scale-or-reading screen's paper-size cells: networks that differ by method, one seed)."""
+    cfg = smoke()
+    cfg["methods"] = ["hiql", "cgcivl"]
+    cfg["named_variants"] = {"wide": {"methods": ["hiql", "cgcivl"], "seeds": [cfg["seeds"][0]],
+                                      "overrides": {"value_hidden_dims": [32, 32], "actor_hidden_dims": [8]},
+                                      "method_overrides": {"cgcivl": {"actor_hidden_dims": [16, 16], "latent_dim": 4}}}}
+    cfg["variants"] = ["default", "wide"]
+    cfg = C.load(cfg)
+    wide = [c for c in C.cells(cfg) if c.variant == "wide"]
+    assert {c.seed for c in wide} == {cfg["seeds"][0]} and {c.method for c in wide} == {"hiql", "cgcivl"}
+    hp = {c.method: C.resolve(cfg, c) for c in wide}
+    assert hp["hiql"]["actor_hidden_dims"] == [8] and hp["cgcivl"]["actor_hidden_dims"] == [16, 16]
+    assert hp["hiql"]["value_hidden_dims"] == hp["cgcivl"]["value_hidden_dims"] == [32, 32]
+    assert hp["cgcivl"]["latent_dim"] == 4 and "latent_dim" not in hp["hiql"]
+    assert len([c for c in C.cells(cfg) if c.variant == "default"]) == 2 * len(cfg["datasets"]) * len(cfg["seeds"])
+    bad = dict(cfg, named_variants={"wide": {**cfg["named_variants"]["wide"], "method_overrides": {"hiql": {"latent_dim": 4}}}})
+    assert "named_variants.wide.method_overrides.hiql: ['latent_dim'] are not hyperparameters of hiql" in rejected(bad)
+    bad = dict(cfg, named_variants={"wide": {**cfg["named_variants"]["wide"], "seeds": [99]}})
+    assert "named_variants.wide.seeds: [99] not in the config's seeds" in rejected(bad)
+
+
+def test_the_screens_rule_names_the_configs_own_variants():
+    cfg = yaml.safe_load((REPO / "config" / "scale_or_reading.yaml").read_text())
+    cfg["screen"]["readings"] = [*cfg["screen"]["readings"], "r9-unknown"]
+    assert "screen: variants ['r9-unknown'] not in the config's variants" in rejected(cfg)
+    cfg = yaml.safe_load((REPO / "config" / "scale_or_reading.yaml").read_text())
+    cfg["screen"].update(large=5.0, none=10.0)
+    assert "screen: none=10 above large=5" in rejected(cfg)
 
 
 def test_figure_sweep_values_are_checked():

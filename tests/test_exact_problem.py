@@ -101,3 +101,39 @@ def test_the_quasimetric_lifts_cross_pairs_without_the_penalty(measured):
 def test_section4_claims_on_todays_cgcivl(measured, claim):
     verdict = E.claims(measured).set_index(["variant", "claim"])
     assert verdict.loc[("cgcivl", claim), "holds"], verdict.loc["cgcivl"].to_string()
+
+
+def synthetic_table(cross_d: float, cross_d_abs: float) -> pd.DataFrame:
+    """A `measure`-shaped table of td_alone, penalty_on_v (cross error -2.0, |error| 2.0) and cgcivl, whose
+    V_theta_d has the given cross error and |error| (every other entry 0)."""
+    rows = []
+    for variant, values in (("td_alone", ["V_theta_v"]), ("penalty_on_v", ["V_theta_v"]),
+                            ("cgcivl", ["V_theta_v", "V_theta_d", "|V_v - V_d|"])):
+        for value in values:
+            for k in (*E.CLASSES, "min_value"):
+                err, abs_err = 0.0, 0.0
+                if variant == "penalty_on_v" and k == "cross":
+                    err, abs_err = -2.0, 2.0
+                if variant == "cgcivl" and value == "V_theta_d" and k == "cross":
+                    err, abs_err = cross_d, cross_d_abs
+                rows.append({"variant": variant, "seed": 0, "value": value, "pair_class": k, "error_mean": err,
+                             "abs_error_mean": abs_err})
+    return pd.DataFrame(rows)
+
+
+@pytest.mark.parametrize("cross_d, cross_d_abs, holds", [
+    (-1.0, 1.0, True),    # nearer the truth than the same penalty without theta_d, by more than the tolerance
+    (3.0, 3.0, False),    # over-estimated: the signed error is "above" the baseline's, but no nearer the truth
+    (-1.9, 1.9, False)])  # nearer by less than the tolerance
+def test_the_lift_is_judged_on_the_cross_pairs_absolute_error(cross_d, cross_d_abs, holds):
+    verdict = E.claims(synthetic_table(cross_d, cross_d_abs)).set_index(["variant", "claim"])
+    assert verdict.loc[("cgcivl", "lift"), "holds"] == holds
+
+
+def test_the_readings_of_a_config_are_checked_by_name():
+    E.check_variants(["td_alone", "r3_convex"])
+    with pytest.raises(ValueError, match=r"\['r9'\] unknown; allowed"):
+        E.check_variants(["td_alone", "r9"])
+    with pytest.raises(ValueError, match="lack 'td_alone'"):
+        E.check_variants(["cgcivl"])
+    assert set(E.SAME_PENALTY_WITHOUT_QD) | set(E.SAME_PENALTY_WITHOUT_QD.values()) <= set(E.VARIANTS)

@@ -66,6 +66,8 @@ def test_export_writes_a_finished_runs_records_and_reports_read_them_once_the_ru
     assert load_curves([rows]).success.tolist() == pytest.approx([50.0, 100.0])
     assert records.config["eval"]["final_evals"] == 1 and load_finals([rows], 1).success.tolist() == [100.0]
     assert export(records, [done]) == []  # standing records are kept: a run trained again changes nothing
+    records.committed_analysis(done).unlink()  # exported before its value analysis had finished
+    assert export(records, [done]) == [records.committed_analysis(done)]  # the analysis follows on its own
     assert len(export(records, [done], overwrite=True)) == 5
 
     for path in (records.results / "runs", records.results / "analysis", records.results / "value_maps",

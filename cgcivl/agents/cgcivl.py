@@ -28,6 +28,11 @@ Two value networks (Section 4.3.1, quasimetric distillation):
            f(d) = -(1 - gamma^d) / (1 - gamma), d a distance in steps: bounded below by the discount floor
            -1 / (1 - gamma) like every discounted value, and still a quasimetric value (f is concave,
            increasing, f(0) = 0, so -f(d) keeps the triangle inequality).
+TD's bootstrap (`td_bootstrap`): V_k of Eq. (11) and (13), which the paper leaves unnamed, is 'target' (a
+Polyak copy of theta_v's MLP, as HIQL's; the default) or 'theta_d' (V_theta_d without gradient: Eq. 10's V in
+Q-minus, so that TD propagates the quasimetric's values and the penalty's conservatism along trajectories);
+with 'theta_d' both twins regress onto r + gamma * m * V_d(s', g), the expectile weighted by the advantage
+r + gamma * m * V_d(s', g) - V_d(s, g).
 Policy (Section 4.3.2): HIQL's hierarchy. High level pi^h(z | s, g) by Eq. (14) with advantage
 V(s_{t+k}, g) - V(s, g); low level pi^l(a | s, z) by Eq. (15) with advantage V(s', s_{t+k}) - V(s, s_{t+k});
 V is V_v (`policy_value: theta_v`, the paper) or V_d.
@@ -60,18 +65,31 @@ from cgcivl.sampling import GoalSpec
 
 DIST_VALUES = ("neg_distance", "discounted")
 DISTILL_FORMS = ("regression", "constrained")
+TD_BOOTSTRAPS = ("target", "theta_d")
+
+
+PENALTY_PHIS = ("softplus", "linear", "convex_distance")
 
 
 def penalty_phi(v, kind: str, scale: float, offset: float):
-    """phi of the penalty E[phi(V(s, g'))], minimised: monotone increasing and convex in V.
+    """phi of the penalty E[phi(V(s, g'))], minimised: monotone increasing in V.
     'softplus': scale * softplus(offset + v / scale) (QRL's shaping of the same push, written on V = -d:
-    slope ~1 near 0, vanishing as V -> -inf, so values of unconnected pairs fall but settle);
-    'linear': v (Eq. 10 and 12 literally)."""
+    slope ~1 near 0, vanishing as V -> -inf, so values of unconnected pairs fall but settle; convex in V);
+    'linear': v (Eq. 10 and 12 literally);
+    'convex_distance': Appendix C.2's "max phi(d)" read on d = -V (with `dist_value: neg_distance`, d is
+    theta_d's distance): minus phi(d) with phi(d) = d + d^2 / (2 scale), increasing and convex in d, for d up
+    to the cap `scale`, and constant beyond it. The push on d is 1 + d / scale: as the linear penalty's at
+    d = 0, twice it at the cap, so it does not fade for far pairs (the linear phi of the bounded V_d,
+    -(1 - gamma^d) / (1 - gamma), pushes d by gamma^d ln(1 / gamma), which does), and it stops at the cap
+    (e.g. 1 / (1 - gamma), the discount floor's distance), so that it stays finite."""
     if kind == "softplus":
         return scale * jax.nn.softplus(offset + v / scale)
     if kind == "linear":
         return v
-    raise ValueError(f"penalty_phi {kind!r}: allowed 'softplus', 'linear'")
+    if kind == "convex_distance":
+        d = jnp.clip(-v, 0.0, scale)
+        return -(d + d**2 / (2.0 * scale))
+    raise ValueError(f"penalty_phi {kind!r}: allowed {list(PENALTY_PHIS)}")
 
 
 def distance_to_value(d, form: str, discount: float):
@@ -137,10 +155,17 @@ class CGCIVL:
             raise ValueError(f"cgcivl dist_value {hp['dist_value']!r}: allowed {list(DIST_VALUES)}")
         if hp["distill_form"] not in DISTILL_FORMS:
             raise ValueError(f"cgcivl distill_form {hp['distill_form']!r}: allowed {list(DISTILL_FORMS)}")
+        if hp["td_bootstrap"] not in TD_BOOTSTRAPS:
+            raise ValueError(f"cgcivl td_bootstrap {hp['td_bootstrap']!r}: allowed {list(TD_BOOTSTRAPS)}")
+        if hp["td_bootstrap"] == "theta_d" and not hp["quasimetric_distillation"]:
+            raise ValueError("cgcivl td_bootstrap 'theta_d' needs quasimetric_distillation: true")
+        if hp["penalty_phi"] not in PENALTY_PHIS:
+            raise ValueError(f"cgcivl penalty_phi {hp['penalty_phi']!r}: allowed {list(PENALTY_PHIS)}")
         self.hp = hp
         self.qd = hp["quasimetric_distillation"]
         self.constrained = self.qd and hp["distill_form"] == "constrained"
         self.split = self.qd and hp["split_by_trajectory"]
+        self.td_from_d = hp["td_bootstrap"] == "theta_d"
         self.hierarchical = hp["hierarchical"]
         self.floor = -1.0 / (1.0 - hp["discount"])
         dims, actor_dims = tuple(hp["value_hidden_dims"]), tuple(hp["actor_hidden_dims"])
@@ -250,7 +275,8 @@ class CGCIVL:
         """Algorithm 1's four losses, summed (each network's gradient comes from its own loss). Each network
         runs one forward per parameter set: theta_v (phi and MLP) with gradient on the TD and random goals,
         without on the distillation goals and the policy's pairs; its target on (s', g), (s, g); theta_d on
-        the distillation, random and TD goals (the latter for the diagnostics)."""
+        the distillation, random and TD goals (the latter for the diagnostics, and with `td_bootstrap: theta_d` with
+        (s', g) as TD's bootstrap)."""
         hp = self.hp
         pol_sets = self.policy.value_sets
         rep_sets = self.policy.rep_sets if self.hierarchical else {}
@@ -264,11 +290,15 @@ class CGCIVL:
         v, v_rand = grad["td"], grad["random"]
         v_v, v_d, loss, info = {"td": v.mean(0), "random": v_rand.mean(0)}, {}, 0.0, {}
         if self.qd:
+            next_td = {"next_td": ("next_observations", "value_goals")} if self.td_from_d else {}
             v_d = self.v_theta_d_sets(params["dist"], batch, {**distill_set, "random": td_sets["random"],
-                                                              "td": td_sets["td"]}, frozen=("td",))
+                                                              "td": td_sets["td"], **next_td},
+                                      frozen=("td", *next_td))
             loss, info = self.theta_d_loss(frozen_v["distill"], v_d["distill"], v_d["random"], params.get("log_lambda"),
                                            self.pair_weights(batch, "distill", True))
             v_v["distill"] = frozen_v["distill"]
+        if self.td_from_d:  # V_k of Eq. (11) is V_theta_d (no gradient), for both twins
+            next_v_t, v_t = (jnp.broadcast_to(jax.lax.stop_gradient(v_d[k]), v.shape) for k in ("next_td", "td"))
         v_loss, v_info = self.theta_v_loss(v, v_t, next_v_t, v_rand, v_d.get("random"), batch)
         if policy_from_v:
             pol_values = {k: frozen_v[k] for k in pol_sets}

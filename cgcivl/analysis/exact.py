@@ -158,16 +158,17 @@ def td_fixed_point(p_cur: float, p_traj: float, p_rand: float, expectile: float,
 
 
 def class_errors(pairs: pd.DataFrame, value_names) -> pd.DataFrame:
-    """Mean error V - V* per value and pair class (and the mean |V_theta_v - V_theta_d| where both exist)."""
+    """Mean error V - V* and mean |V - V*| per value and pair class (and the mean |V_theta_v - V_theta_d| where
+    both exist, in both columns)."""
     rows = []
     for name in value_names:
         err = pairs[name] - pairs.v_true
-        rows += [{"value": name, "pair_class": k, "error_mean": float(err[pairs.pair_class == k].mean())}
-                 for k in CLASSES]
+        rows += [{"value": name, "pair_class": k, "error_mean": float(err[pairs.pair_class == k].mean()),
+                  "abs_error_mean": float(err[pairs.pair_class == k].abs().mean())} for k in CLASSES]
     if {"V_theta_v", "V_theta_d"} <= set(value_names):
         gap = (pairs.V_theta_v - pairs.V_theta_d).abs()
-        rows += [{"value": "|V_v - V_d|", "pair_class": k, "error_mean": float(gap[pairs.pair_class == k].mean())}
-                 for k in CLASSES]
+        rows += [{"value": "|V_v - V_d|", "pair_class": k, "error_mean": float(gap[pairs.pair_class == k].mean()),
+                  "abs_error_mean": float(gap[pairs.pair_class == k].mean())} for k in CLASSES]
     return pd.DataFrame(rows)
 
 
@@ -203,32 +204,49 @@ def train_values(method: str, hp: dict, steps: int, seed: int = 0, copies: int =
 
 
 # The readings measured, each CGCIVL with overrides: the 2 x 2 of the quasimetric and the penalty (at the
-# paper's eta and at one strong enough to move the island), and the other readings of Eqs. 12-13.
+# paper's eta, at two weaker ones and at one strong enough to move the island), the other readings of
+# Eqs. 12-13, and the readings of the scale-or-reading screen (config/scale_or_reading.yaml: r1-r5), each
+# with the variant without theta_d that has its penalty and TD.
 STRONG_ETA = 0.5
+WEAK_ETAS = (0.001, 0.003)
+NO_QD = {"quasimetric_distillation": False}
+CONVEX_PHI = {"penalty_phi": "convex_distance", "penalty_phi_scale": -FLOOR}  # capped at the floor's distance
 VARIANTS = {
-    "td_alone": {"quasimetric_distillation": False, "eta": 0.0},
-    "penalty_on_v": {"quasimetric_distillation": False},
+    "td_alone": {**NO_QD, "eta": 0.0},
+    "penalty_on_v": NO_QD,
     "quasimetric_no_penalty": {"eta": 0.0},
     "cgcivl": {},
-    "penalty_on_v_strong_eta": {"quasimetric_distillation": False, "eta": STRONG_ETA},
+    **{f"penalty_on_v_eta{eta:g}": {**NO_QD, "eta": eta} for eta in WEAK_ETAS},
+    **{f"cgcivl_eta{eta:g}": {"eta": eta} for eta in WEAK_ETAS},
+    "penalty_on_v_strong_eta": {**NO_QD, "eta": STRONG_ETA},
     "cgcivl_strong_eta": {"eta": STRONG_ETA},
     "constrained": {"distill_form": "constrained", "eta": STRONG_ETA},
     "split": {"split_by_trajectory": True},
     "split_strong_eta": {"split_by_trajectory": True, "eta": STRONG_ETA},
     "split_constrained": {"split_by_trajectory": True, "distill_form": "constrained", "eta": STRONG_ETA},
+    "r1_expectile": {"expectile": 0.9},
+    "penalty_on_v_expectile": {**NO_QD, "expectile": 0.9},
+    "r2_tight": {"distill_form": "constrained", "split_by_trajectory": True, "policy_value": "theta_d"},
+    "r3_convex": {"dist_value": "neg_distance", **CONVEX_PHI},
+    "penalty_on_v_convex": {**NO_QD, **CONVEX_PHI},
+    "r4_band": {"distill_mask_low": 0.0, "distill_mask_high": 1.0, "rho": 0.1},
+    "r5_td_from_d": {"td_bootstrap": "theta_d"},
 }
-# Without theta_d and with the same penalty: what Prop. 4.4's lift is measured against.
+# Without theta_d and with the same penalty (and TD): what Prop. 4.4's lift is measured against.
 SAME_PENALTY_WITHOUT_QD = {"cgcivl": "penalty_on_v", "quasimetric_no_penalty": "td_alone",
+                           **{f"cgcivl_eta{eta:g}": f"penalty_on_v_eta{eta:g}" for eta in WEAK_ETAS},
                            "cgcivl_strong_eta": "penalty_on_v_strong_eta", "constrained": "penalty_on_v_strong_eta",
                            "split": "penalty_on_v", "split_strong_eta": "penalty_on_v_strong_eta",
-                           "split_constrained": "penalty_on_v_strong_eta"}
+                           "split_constrained": "penalty_on_v_strong_eta", "r1_expectile": "penalty_on_v_expectile",
+                           "r2_tight": "penalty_on_v", "r3_convex": "penalty_on_v_convex", "r4_band": "penalty_on_v",
+                           "r5_td_from_d": "penalty_on_v"}
 # The claims' tolerances, in value units (one step costs 1; the floor is -10).
 TOLERANCE = {"in_trajectory_loss": 0.5, "island_share": 0.5, "lift": 0.25, "alignment": 0.5, "below_floor": 0.5}
 
 
 def measure(variants: dict = VARIANTS, steps: int = 6000, seeds=(0,)) -> pd.DataFrame:
-    """Per variant, seed, value and pair class: the mean error on the problem after `steps` updates, and
-    each value's minimum over all pairs (pair_class `min_value`)."""
+    """Per variant, seed, value and pair class: the mean error and mean |error| on the problem after `steps`
+    updates, and each value's minimum over all pairs (pair_class `min_value`, in `error_mean`)."""
     frames = []
     for seed in seeds:
         for name, overrides in variants.items():
@@ -237,21 +255,26 @@ def measure(variants: dict = VARIANTS, steps: int = 6000, seeds=(0,)) -> pd.Data
             minima = pd.DataFrame({"value": values, "pair_class": "min_value",
                                    "error_mean": [float(pairs[v].min()) for v in values]})
             frames.append(pd.concat([class_errors(pairs, values), minima]).assign(variant=name, seed=seed))
-    return pd.concat(frames, ignore_index=True)[["variant", "seed", "value", "pair_class", "error_mean"]]
+    return pd.concat(frames, ignore_index=True)[["variant", "seed", "value", "pair_class", "error_mean",
+                                                 "abs_error_mean"]]
 
 
 def claims(table: pd.DataFrame) -> pd.DataFrame:
-    """Each claim of Section 4 checked on every variant with theta_d in `table` (seed means of `measure`):
-    the claim, the numbers it compares, and whether it holds within TOLERANCE.
+    """What Section 4 says of each part, checked on every variant with theta_d in `table` (seed means of
+    `measure`) at the problem's alpha (0.5) and the variant's eta: checks of the claims at those settings, not
+    of the propositions' statements that some eta exists. The claim, the numbers it compares, and whether it
+    holds within TOLERANCE.
       in_trajectory (Prop. 4.2)  V_v's in-trajectory error no more than in_trajectory_loss below TD alone's;
       island (Props. 4.2, 4.3)   V_v's island error at most island_share of TD alone's;
-      lift (Prop. 4.4)           V_d's cross error at least `lift` above V_v's with the same penalty and no
-                                 theta_d (SAME_PENALTY_WITHOUT_QD);
+      lift (Prop. 4.4)           V_d's mean |error| on cross pairs at least `lift` below V_v's with the same
+                                 penalty and no theta_d (SAME_PENALTY_WITHOUT_QD): nearer the truth, so that
+                                 over-estimating cross pairs is no lift;
       alignment (Eq. 13)         mean |V_v - V_d| at most `alignment` on every class;
       floor                      no value more than below_floor under the floor."""
     if "td_alone" not in set(table.variant):
         raise ValueError("exact claims: every claim is read against 'td_alone', which the table lacks")
     mean = table.groupby(["variant", "value", "pair_class"]).error_mean.mean()
+    abs_mean = table.groupby(["variant", "value", "pair_class"]).abs_error_mean.mean()
     td = lambda k: mean["td_alone", "V_theta_v", k]  # noqa: E731
     rows = []
     for variant, baseline in SAME_PENALTY_WITHOUT_QD.items():
@@ -261,7 +284,8 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
         checks = {
             "in_trajectory": (m("V_theta_v", "in_trajectory"), td("in_trajectory") - TOLERANCE["in_trajectory_loss"], ">="),
             "island": (m("V_theta_v", "island"), TOLERANCE["island_share"] * td("island"), "<="),
-            "lift": (m("V_theta_d", "cross"), mean[baseline, "V_theta_v", "cross"] + TOLERANCE["lift"], ">="),
+            "lift": (abs_mean[variant, "V_theta_d", "cross"], abs_mean[baseline, "V_theta_v", "cross"] - TOLERANCE["lift"],
+                     "<="),
             "alignment": (max(m("|V_v - V_d|", k) for k in CLASSES), TOLERANCE["alignment"], "<="),
             "floor": (min(m(v, "min_value") for v in ("V_theta_v", "V_theta_d")), FLOOR - TOLERANCE["below_floor"], ">="),
         }
@@ -272,17 +296,27 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def overrides_text(overrides: dict) -> str:
+    """A variant's overrides as `key=value` (numbers in their shortest form), or 'none'."""
+    return ", ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}" for k, v in overrides.items()) or "none"
+
+
 def render_markdown(table: pd.DataFrame, exact_td: pd.DataFrame, steps: int) -> str:
-    """The problem's tables: mean error per variant, value and class (seeds' mean and spread), the exact TD
-    fixed point above them, then the claims."""
-    seeds = sorted(table.seed.unique())
-    stats = table.groupby(["variant", "value", "pair_class"], sort=False).error_mean.agg(["mean", "std"])
-    fmt = lambda m, s: f"{m:+.2f}" + (f" ± {s:.2f}" if len(seeds) > 1 else "")  # noqa: E731
-    rows = [["td_fixed_point (exact)", "V", *(f"{exact_td.set_index('pair_class').error_mean[k]:+.2f}" for k in CLASSES)]]
-    for (variant, value), g in stats.groupby(level=[0, 1], sort=False):
-        g = g.droplevel([0, 1])
-        rows.append([variant, value, *(fmt(g.loc[k, "mean"], g.loc[k, "std"]) for k in CLASSES)])
+    """The problem's tables: mean error and mean |error| per variant, value and class (seeds' mean and
+    spread), the exact TD fixed point above them, then the claims."""
     from cgcivl import io
+
+    seeds = sorted(table.seed.unique())
+
+    def error_rows(column: str, sign: str) -> list:
+        stats = table.groupby(["variant", "value", "pair_class"], sort=False)[column].agg(["mean", "std"])
+        fmt = lambda m, s: f"{m:{sign}.2f}" + (f" ± {s:.2f}" if len(seeds) > 1 else "")  # noqa: E731
+        exact = exact_td.set_index("pair_class")[column]
+        rows = [["td_fixed_point (exact)", "V", *(f"{exact[k]:{sign}.2f}" for k in CLASSES)]]
+        for (variant, value), g in stats.groupby(level=[0, 1], sort=False):
+            g = g.droplevel([0, 1])
+            rows.append([variant, value, *(fmt(g.loc[k, "mean"], g.loc[k, "std"]) for k in CLASSES)])
+        return rows
 
     verdict = claims(table)
     wide = verdict.pivot(index="variant", columns="claim", values="holds").reindex(
@@ -291,10 +325,14 @@ def render_markdown(table: pd.DataFrame, exact_td: pd.DataFrame, steps: int) -> 
              f"Mean error V - V* per pair class ({steps} updates, seeds {', '.join(map(str, seeds))}: mean ± std over "
              f"seeds; for |V_v - V_d| the mean gap). The first row is expectile TD's exact fixed point under the "
              f"same goal sampling. Variants (overrides of CGCIVL's defaults): "
-             + "; ".join(f"{k}: {v or 'none'}" for k, v in VARIANTS.items() if k in set(table.variant)) + ".", ""]
-    lines += io.markdown_table(["variant", "value", *CLASSES], rows)
-    lines += ["", "Claims (cgcivl.analysis.exact.claims; tolerances " + ", ".join(f"{k} {v:g}" for k, v in TOLERANCE.items())
-              + "): yes where the claim holds.", ""]
+             + "; ".join(f"{k}: {overrides_text(v)}" for k, v in VARIANTS.items() if k in set(table.variant)) + ".", ""]
+    lines += io.markdown_table(["variant", "value", *CLASSES], error_rows("error_mean", "+"))
+    lines += ["", "Mean |V - V*| per pair class (the same runs; for |V_v - V_d| the mean gap again):", ""]
+    lines += io.markdown_table(["variant", "value", *CLASSES], error_rows("abs_error_mean", ""))
+    lines += ["", "Section 4's claims checked at the problem's alpha (0.5) and each variant's eta (0.001, 0.003, the "
+              "paper's 0.01, 0.5): checks at these settings, not of the propositions' statements that some eta "
+              "exists (cgcivl.analysis.exact.claims; the lift on mean |error| of cross pairs; tolerances "
+              + ", ".join(f"{k} {v:g}" for k, v in TOLERANCE.items()) + "): yes where the claim holds.", ""]
     lines += io.markdown_table(["variant", *wide.columns], [[v, *("yes" if x else "no" for x in r)] for v, r in wide.iterrows()])
     lines += ["", "Measured against the bounds:", ""]
     lines += io.markdown_table(["variant", "claim", "measured", "bound", "holds"],
@@ -335,6 +373,15 @@ def write_report(table_csv, out_md, steps: int) -> str:
     return text
 
 
+def check_variants(names) -> None:
+    """ValueError unless every name is one of VARIANTS and, where any is named, td_alone (every claim's
+    reference) is among them."""
+    if unknown := [n for n in names if n not in VARIANTS]:
+        raise ValueError(f"{unknown} unknown; allowed {list(VARIANTS)}")
+    if names and "td_alone" not in names:
+        raise ValueError(f"{list(names)} lack 'td_alone', which every claim is read against")
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument("--steps", type=int, default=6000)
@@ -343,8 +390,10 @@ def main(argv=None) -> int:
     parser.add_argument("--out", required=True, help="the tidy table (.csv)")
     parser.add_argument("--report", help="also render it with the claims here (.md)")
     args = parser.parse_args(argv)
-    if unknown := sorted(set(args.variants) - set(VARIANTS)):
-        print(f"error: variants {unknown}: allowed {list(VARIANTS)}", file=sys.stderr)
+    try:
+        check_variants(args.variants)
+    except ValueError as err:
+        print(f"error: variants {err}", file=sys.stderr)
         return 2
     write_table(args.out, args.steps, args.seeds, {k: VARIANTS[k] for k in args.variants})
     if args.report:

@@ -21,7 +21,7 @@ One module per job, all re-exported here (`from cgcivl import config as C`; `C.r
 from cgcivl.config.sources import (
     REPO_ROOT, CONFIG_DIR, SCHEMA_PATH, ConfigError, agent_defaults, per_dataset_overrides, method_names, method_defaults,
     dataset_protocols, expert_defaults, schema)  # noqa: F401
-from cgcivl.config.variants import FLAGS, SWEEPS, Variant, parse_variant, sweep_point, figure_variants  # noqa: F401
+from cgcivl.config.variants import FLAGS, SWEEPS, Variant, describe_variant, parse_variant, sweep_point, figure_variants  # noqa: F401
 from cgcivl.config.hparams import (
     RUN_KEYS, resolve, apply_goal_alphas, ADDED_KEYS, as_recorded, with_added_keys, config_hash,
     recorded_hyperparameters, digest)  # noqa: F401

@@ -66,14 +66,15 @@ def cells(cfg: dict) -> list[Cell]:
 
 
 def _all_table_cells(cfg: dict) -> list[Cell]:
-    applies = {v: parse_variant(v, cfg).methods for v in cfg["variants"]}
+    variants = {v: parse_variant(v, cfg) for v in cfg["variants"]}
     return [
         Cell(method, dataset, variant, seed)
         for method in cfg["methods"]
         for dataset in cfg["datasets"]
         for variant in cfg["variants"]
-        if method in applies[variant]
+        if method in variants[variant].methods
         for seed in cfg["seeds"]
+        if variants[variant].seeds is None or seed in variants[variant].seeds
     ]
 
 

@@ -26,7 +26,7 @@ def resolve(cfg: dict, cell: Cell) -> dict:
     overrides = cfg.get("overrides", {})
     hp.update({k: v for k, v in overrides.get("all", {}).items() if k in hp})
     hp.update(overrides.get(cell.method, {}))
-    hp.update(parse_variant(cell.variant, cfg).overrides)  # a sweep point's name is its value (sweep_point)
+    hp.update(parse_variant(cell.variant, cfg).overrides_for(cell.method))  # a sweep point's name is its value
     apply_goal_alphas(hp)
     hp.update({k: cfg["run"][k] for k in RUN_KEYS})
     hp["final_evals"] = cfg["eval"]["final_evals"]
@@ -54,7 +54,8 @@ def apply_goal_alphas(hp: dict) -> None:
 # that value a key is left out of the config hash and of the train rule's params (`as_recorded`), so the
 # records and runs made before it existed still stand for their cells; at any other value it enters both
 # like every other key.
-ADDED_KEYS = {"distill_form": "regression", "distill_eps": 0.1, "split_by_trajectory": False}
+ADDED_KEYS = {"distill_form": "regression", "distill_eps": 0.1, "split_by_trajectory": False,
+              "td_bootstrap": "target"}
 
 
 def as_recorded(hp: dict) -> dict:

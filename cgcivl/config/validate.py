@@ -103,6 +103,23 @@ def check_semantics(cfg: dict) -> None:
             if unknown:
                 raise ConfigError(f"named_variants.{name}.overrides: {unknown} are not hyperparameters of "
                                   f"{method}; allowed: {sorted(defaults[method])}")
+        for method, block in (spec.get("method_overrides") or {}).items():
+            if method not in spec["methods"]:
+                raise ConfigError(f"named_variants.{name}.method_overrides.{method}: not one of the variant's "
+                                  f"methods {spec['methods']}")
+            if unknown := sorted(set(block) - set(defaults[method])):
+                raise ConfigError(f"named_variants.{name}.method_overrides.{method}: {unknown} are not "
+                                  f"hyperparameters of {method}; allowed: {sorted(defaults[method])}")
+        if unknown := sorted(set(spec.get("seeds") or []) - set(cfg["seeds"])):
+            raise ConfigError(f"named_variants.{name}.seeds: {unknown} not in the config's seeds {cfg['seeds']}")
+    if screen := cfg.get("screen"):
+        named = [screen["baseline"], screen["scale_baseline"], *screen["readings"], *screen["scale"]]
+        if unknown := [v for v in named if v not in cfg["variants"]]:
+            raise ConfigError(f"screen: variants {unknown} not in the config's variants {cfg['variants']}")
+        if screen["method"] not in cfg["methods"]:
+            raise ConfigError(f"screen.method: {screen['method']!r} not in the config's methods {cfg['methods']}")
+        if screen["none"] > screen["large"]:
+            raise ConfigError(f"screen: none={screen['none']:g} above large={screen['large']:g}; allowed none <= large")
     previous = cfg.get("report", {}).get("previous")
     if previous and not Path(previous["table1"]).is_file():  # relative to Snakemake's working directory
         raise ConfigError(f"report.previous.table1: {previous['table1']!r} is not a file here ({Path.cwd()}); "

@@ -4,7 +4,8 @@ A variant is data (`Variant`): a name (the `<variant>` folder of a run's path), 
 and its overrides. The figures' sweeps build theirs from the swept key and its values (`sweep_point`);
 the config's `variants` list and the paths a user asks for name theirs in a small grammar (`parse_variant`):
 `default`, or parts joined by '_' (`nohf`, `alpha0.5`, `noqd_eta0.1`), each part a flag (`FLAGS`), a sweep
-point `<prefix><number>` (`SWEEPS`) or one of the config's `named_variants`. A sweep point's name is
+point `<prefix><number>` (`SWEEPS`) or one of the config's `named_variants` (which may also set keys per
+method, `method_overrides`, and run on a subset of the config's seeds, `seeds`). A sweep point's name is
 canonical (`alpha0.5`, never `alpha0.50`), so it parses back to the same Variant and a cell's variant name
 is all its hyperparameters need."""
 from __future__ import annotations
@@ -32,6 +33,12 @@ class Variant:
     name: str
     methods: frozenset
     overrides: dict = field(default_factory=dict, hash=False)
+    method_overrides: dict = field(default_factory=dict, hash=False)  # method -> overrides, after `overrides`
+    seeds: frozenset | None = None  # the seeds it runs (of the config's); None: all of them
+
+    def overrides_for(self, method: str) -> dict:
+        """The hyperparameters this variant sets for `method`."""
+        return {**self.overrides, **self.method_overrides.get(method, {})}
 
 
 def default_variant() -> Variant:
@@ -52,12 +59,16 @@ def sweep_point(prefix: str, value: float) -> Variant:
 
 def combined(parts: list[Variant]) -> Variant:
     """Parts applied together: their names joined by '_', the methods all of them apply to, their overrides
-    merged (a later part wins)."""
-    methods, overrides = method_names(), {}
+    merged (a later part wins), the seeds all of them run."""
+    methods, overrides, per_method, seeds = method_names(), {}, {}, None
     for part in parts:
         methods &= part.methods
         overrides.update(part.overrides)
-    return Variant("_".join(p.name for p in parts), methods, overrides)
+        for method, block in part.method_overrides.items():
+            per_method[method] = {**per_method.get(method, {}), **block}
+        if part.seeds is not None:
+            seeds = part.seeds if seeds is None else seeds & part.seeds
+    return Variant("_".join(p.name for p in parts), methods, overrides, per_method, seeds)
 
 
 def is_builtin_part(name: str) -> bool:
@@ -70,7 +81,10 @@ def _part(token: str, variant: str, named: dict) -> Variant:
         methods, overrides = FLAGS[token]
         return Variant(token, frozenset(methods), dict(overrides))
     if token in named:
-        return Variant(token, frozenset(named[token]["methods"]), dict(named[token]["overrides"]))
+        spec = named[token]
+        seeds = frozenset(int(s) for s in spec["seeds"]) if spec.get("seeds") is not None else None
+        return Variant(token, frozenset(spec["methods"]), dict(spec["overrides"]),
+                       {m: dict(o) for m, o in (spec.get("method_overrides") or {}).items()}, seeds)
     match = SWEEP_PART.fullmatch(token)
     if not match or match.group(1) not in SWEEPS:
         allowed = sorted(FLAGS) + sorted(named) + [f"{p}<number>" for p in SWEEPS]
@@ -91,6 +105,20 @@ def parse_variant(variant: str, cfg: dict | None = None) -> Variant:
         return default_variant()
     named = (cfg or {}).get("named_variants") or {}
     return combined([_part(token, variant, named) for token in variant.split("_")])
+
+
+def describe_variant(variant: str, cfg: dict | None = None) -> str:
+    """A variant in words: each named part by its description (else its overrides), each built-in part by
+    its overrides (`eta=0.0`), joined by ', '; 'as configured' for `default`."""
+    if variant == "default":
+        return "as configured"
+    named = (cfg or {}).get("named_variants") or {}
+    words = []
+    for token in variant.split("_"):
+        part = _part(token, variant, named)
+        text = named.get(token, {}).get("description")
+        words.append(text or ", ".join(f"{k}={x}" for k, x in part.overrides.items()))
+    return ", ".join(words)
 
 
 def figure_variants(cfg: dict, fig: str) -> list[Variant]:

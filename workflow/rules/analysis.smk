@@ -1,6 +1,7 @@
 # Section 3's value analysis: the pairs of a dataset with their ground truth (once per dataset), a run's
 # values on those pairs, and (rule selection) the table that chooses open settings by value accuracy.
 ANALYSIS = config.get("analysis", {})
+EXACT_VARIANTS = config.get("exact", {}).get("variants") or []  # none: every reading of cgcivl.analysis.exact
 
 
 rule pair_truth:
@@ -95,6 +96,7 @@ rule exact_problem:
     params:
         steps=config.get("exact", {}).get("steps", 6000),
         seeds=" ".join(str(s) for s in config.get("exact", {}).get("seeds", [0, 1, 2])),
+        variants=" ".join(f"--variants {v}" if i == 0 else v for i, v in enumerate(EXACT_VARIANTS)),
         python=sys.executable,
     threads: 1
     resources:
@@ -103,6 +105,7 @@ rule exact_problem:
         gpu=0,
     shell:
         "{params.python:q} -m cgcivl.analysis.exact --out {output:q} --steps {params.steps} --seeds {params.seeds}"
+        " {params.variants}"
 
 
 rule exact_problem_report:
@@ -136,8 +139,8 @@ rule ablation:
         final_evals=config["eval"]["final_evals"],
         title=f"Ablation: what each part contributes ({NAME})",
         about=C.describe(config, CELLS),
-        descriptions={v: ", ".join(f"{k}={x}" for k, x in C.parse_variant(v, config).overrides.items()) or "as configured"
-                      for v in config["variants"]},
+        descriptions={v: C.describe_variant(v, config) for v in config["variants"]},
+        policy_values={f"{c.method}/{c.variant}": policy_value(c.method, C.resolve(config, c)) for c in CELLS},
     threads: 1
     resources:
         mem_mb=2000,
@@ -152,3 +155,30 @@ rule mechanism:
     input:
         rules.exact_problem_report.output,
         rules.ablation.output,
+
+
+rule screen:
+    # A declared screen read by its rule (config `screen`; cgcivl.report.screen): every cell's success,
+    # Section 3 signs and errors, seeds, steps and cost, its effect against its baseline, and the outcome.
+    input:
+        analyses=analysis_of(CELLS),
+        runs=rows_of(CELLS),
+        run_jsons=run_json_of(CELLS),
+    output:
+        csv=f"{FIGS}/screen.csv",
+        md=f"{FIGS}/screen.md",
+    params:
+        rule=config.get("screen"),
+        final_evals=config["eval"]["final_evals"],
+        expected=sorted({(c.method, c.variant) for c in CELLS}),
+        title=f"Scale or reading: the screen ({NAME})",
+        about=C.describe(config, CELLS),
+        descriptions={f"{c.method}/{c.variant}": C.describe_variant(c.variant, config) for c in CELLS},
+        policy_values={f"{c.method}/{c.variant}": policy_value(c.method, C.resolve(config, c)) for c in CELLS},
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
+        gpu=0,
+    script:
+        "../scripts/screen.py"

@@ -1,4 +1,5 @@
 # The helpers the rules share (functions and constants; Snakemake's lint wants them apart from the rules).
+from cgcivl.report.ablation import policy_value
 
 
 # Snakemake's report (`snakemake --report ...`)

@@ -75,6 +75,17 @@ properties:
       properties:
         methods: {type: array, minItems: 1, uniqueItems: true, items: {enum: [gcbc, gcivl, gciql, qrl, crl, hiql, cgcivl]}}
         overrides: {$ref: "#/$defs/hyperparameters"}
+        method_overrides:
+          description: per method, overrides applied after `overrides` (e.g. network sizes that differ by method)
+          type: object
+          propertyNames: {enum: [gcbc, gcivl, gciql, qrl, crl, hiql, cgcivl]}
+          additionalProperties: {$ref: "#/$defs/hyperparameters"}
+        seeds:
+          description: the seeds this variant runs, of the config's (default all)
+          type: array
+          minItems: 1
+          uniqueItems: true
+          items: {type: integer, minimum: 0}
         description: {type: string}
   seeds:
     description: training seeds; each is one cell per method x dataset x variant
@@ -359,6 +370,28 @@ properties:
         uniqueItems: true
         items: {type: integer, minimum: 0}
         default: [0, 1, 2]
+      variants:
+        description: the variants of cgcivl.analysis.exact.VARIANTS trained (default all); td_alone is needed
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: string}
+  screen:
+    description: >
+      the rule of a declared screen (rule screen, cgcivl.report.screen): a reading's effect is its mean success
+      minus the baseline variant's, a scale cell's minus scale_baseline's of the same method and seeds; an
+      effect of at least `large` points is large, under `none` no effect
+    type: object
+    additionalProperties: false
+    required: [baseline, readings, scale_baseline, scale, method, large, none]
+    properties:
+      baseline: {type: string}
+      readings: {type: array, items: {type: string}}
+      scale_baseline: {type: string}
+      scale: {type: array, items: {type: string}}
+      method: {enum: [gcbc, gcivl, gciql, qrl, crl, hiql, cgcivl]}
+      large: {type: number, exclusiveMinimum: 0}
+      none: {type: number, exclusiveMinimum: 0}
   selection:
     description: >
       the criterion of rule selection (cgcivl.analysis.selection): candidates pass when at most
@@ -475,7 +508,7 @@ $defs:
       distill_geom_sample: {type: boolean}
       eta: {type: number, minimum: 0}
       rho: {type: number, minimum: 0}
-      penalty_phi: {enum: [softplus, linear]}
+      penalty_phi: {enum: [softplus, linear, convex_distance]}
       penalty_phi_scale: {type: number, exclusiveMinimum: 0}
       penalty_phi_offset: {type: number}
       distill_mask_low: {type: [number, "null"]}
@@ -485,6 +518,7 @@ $defs:
       distill_form: {enum: [regression, constrained]}
       distill_eps: {type: number, exclusiveMinimum: 0}
       split_by_trajectory: {type: boolean}
+      td_bootstrap: {enum: [target, theta_d]}
       flat_alpha: {type: number, minimum: 0}
       hierarchical: {type: boolean}
       quasimetric_distillation: {type: boolean}

@@ -1,0 +1,170 @@
+"""A declared screen read by its rule (config `screen`, fixed before the first run): each cell's success,
+Section 3 signs and errors, seeds, steps and cost, each cell's effect against its baseline, and the outcome.
+
+    screen.csv  one row per cell (method, variant): seeds, steps, means and spreads, effect, its class
+    screen.md   the same per dataset, then the rule applied
+
+The rule (`screen` block): a reading's effect is its mean success minus the baseline's (CGCIVL as configured,
+the same seeds and steps); a scale cell's is its mean minus `scale_baseline`'s of the same method and seeds.
+An effect of at least `large` points is large, one under `none` in absolute value is none; between them it
+is small (a gain) or worse (a loss). The outcome, from `method`'s cells: the gap is scale if a scale cell is
+large and no reading is, reading if a reading is large and no scale cell is, both or neither otherwise; while
+a cell the rule reads has no run it is pending. Success decides nothing else.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pandas as pd
+
+from cgcivl import io
+from cgcivl.report.ablation import BASELINE_NAMES, ERRORS, SIGNS
+
+OUTCOMES = ("scale", "reading", "both", "neither", "pending")
+# A cell's columns: success, then Section 3's advantage signs (far cross-trajectory subgoals first), then errors
+COLUMNS = ["success", "signs subgoal, cross far", *[k for k in SIGNS if k != "signs subgoal, cross far"], *ERRORS]
+
+
+def effect_class(effect: float, large: float, none: float) -> str:
+    """'large' (a gain of at least `large`), 'none' (|effect| under `none`), else 'small' or 'worse'."""
+    if effect >= large:
+        return "large"
+    if abs(effect) < none:
+        return "none"
+    return "small" if effect > 0 else "worse"
+
+
+def cell_table(runs: pd.DataFrame, costs: pd.DataFrame, rule: dict) -> pd.DataFrame:
+    """One row per (dataset, method, variant) of `runs` (cgcivl.report.ablation rows: a run each, success in
+    percent) and `costs` (per run: train_steps, train_time_s, eval_time_s, train_steps_per_s): seeds, steps,
+    mean and std (ddof 0, as Table 1's cells) of success and the Section 3 scores, cost, and where the rule
+    reads the cell its baseline, effect and class."""
+    keys = ["dataset", "method", "variant"]
+    runs = runs.merge(costs, on=[*keys, "seed"], how="left", validate="one_to_one")
+    rows = []
+    for (dataset, method, variant), g in runs.groupby(keys, sort=False):
+        row = {"dataset": dataset, "method": method, "variant": variant, "seeds": " ".join(map(str, sorted(g.seed))),
+               "n_seeds": len(g), "train_steps": int(g.train_steps.iloc[0]),
+               "train_h_per_run": g.train_time_s.mean() / 3600, "eval_min_per_run": g.eval_time_s.mean() / 60,
+               "steps_per_s": g.train_steps_per_s.mean()}
+        for col in COLUMNS:
+            row[f"{col} mean"], row[f"{col} std"] = g[col].mean(), g[col].std(ddof=0)
+        row.update(baseline_effect(runs, dataset, method, variant, g, rule))
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def baseline_of(method: str, variant: str, rule: dict) -> str | None:
+    """The variant a cell's effect is read against: the baseline for `rule["method"]`'s readings, the scale
+    baseline of the same method for a scale cell, none for the others."""
+    if variant in rule["scale"]:
+        return rule["scale_baseline"]
+    if method == rule["method"] and variant in rule["readings"]:
+        return rule["baseline"]
+    return None
+
+
+def baseline_effect(runs: pd.DataFrame, dataset: str, method: str, variant: str, cell: pd.DataFrame,
+                    rule: dict) -> dict:
+    """The cell's baseline, the baseline's mean over the cell's seeds, the effect and its class (empty where
+    the rule reads no baseline for it; effect NaN where the baseline lacks one of the cell's seeds)."""
+    base = baseline_of(method, variant, rule)
+    if base is None:
+        return {}
+    on = runs[(runs.dataset == dataset) & (runs.method == method) & (runs.variant == base)
+              & runs.seed.isin(cell.seed)]
+    if set(on.seed) != set(cell.seed):
+        return {"baseline": base, "baseline_mean": float("nan"), "effect": float("nan"), "class": "pending"}
+    effect = cell.success.mean() - on.success.mean()
+    return {"baseline": base, "baseline_mean": on.success.mean(), "effect": effect,
+            "class": effect_class(effect, rule["large"], rule["none"])}
+
+
+def outcome(cells: pd.DataFrame, rule: dict, expected: list[tuple[str, str]]) -> tuple[str, list[str]]:
+    """The rule's outcome from `rule["method"]`'s cells, and the cells of `expected` ((method, variant) pairs)
+    it reads that have no result yet (any: 'pending')."""
+    method = rule["method"]
+    classes = {r.variant: (r.get("class") if isinstance(r.get("class"), str) else "")
+               for _, r in cells[cells.method == method].iterrows()}
+    read = {rule["baseline"], rule["scale_baseline"], *rule["readings"], *rule["scale"]}
+    missing = [f"{m} {v}" for m, v in expected if m == method and v in read
+               and (v not in classes or classes[v] == "pending")]
+    if missing:
+        return "pending", missing
+    scale = any(classes.get(v) == "large" for v in rule["scale"])
+    reading = any(classes.get(v) == "large" for v in rule["readings"])
+    return ("both" if scale and reading else "scale" if scale else "reading" if reading else "neither"), []
+
+
+OUTCOME_WORDS = {
+    "scale": "the gap is scale: a larger batch or network lifts CGCIVL by the rule's large margin, no reading does",
+    "reading": "the gap is reading: a reading lifts CGCIVL by the rule's large margin, no scale cell does",
+    "both": "both: a reading and a scale cell each lift CGCIVL by the rule's large margin",
+    "neither": "neither: no reading and no scale cell lifts CGCIVL by the rule's large margin; only the paper's "
+               "full protocol on a GPU, or tuning the paper does not report, is left",
+    "pending": "pending: cells the rule reads have no runs yet",
+}
+
+
+def fmt(mean: float, std: float, col: str) -> str:
+    """A mean ± std: three decimals for shares (signs, below floor), one for the rest."""
+    digits = 3 if "signs" in col or "floor" in col else 1
+    return f"{mean:.{digits}f}" + ("" if pd.isna(std) else f" ± {std:.{digits}f}")
+
+
+def render_markdown(cells: pd.DataFrame, rule: dict, verdict: str, missing: list[str], title: str, about: str,
+                    descriptions: dict[str, str]) -> str:
+    lines = [f"# {title}", "", about, "",
+             f"Each cell: mean ± std over its seeds (ddof 0) of the runs' success (%, the mean of each run's last two "
+             f"evaluations) and of Section 3 on each run's last parameters, for the value its policy reads (CGCIVL: "
+             f"V_theta_v, V_theta_d where its policy reads it; HIQL: V; QRL: -d in undiscounted steps, so its errors "
+             f"are on another scale; signs compare). Cost: training hours and evaluation minutes per run, training "
+             f"steps/s (one job per core, two side by side). The rule, declared before the first run: a reading's "
+             f"effect is its mean success minus `{rule['baseline']}`'s on the same seeds and steps, a scale cell's "
+             f"minus `{rule['scale_baseline']}`'s of the same method and seeds; large is a gain of at least "
+             f"{rule['large']:g} points, none under {rule['none']:g} either way, small or worse between.", ""]
+    for dataset, block in cells.groupby("dataset", sort=False):
+        lines += [f"## {dataset}", ""]
+        head = ["method", "variant", "what", "seeds", "steps", *COLUMNS, "effect", "class", "train h/run",
+                "eval min/run", "steps/s"]
+        body = []
+        for _, r in block.iterrows():
+            what = (f"OGBench's {BASELINE_NAMES.get(r['method'], r['method'])}" if r["variant"] == "default"
+                    and r["method"] != "cgcivl" else descriptions.get(f"{r['method']}/{r['variant']}", ""))
+            body.append([r["method"], r["variant"], what, r["seeds"],
+                         f"{r['train_steps']:,}", *(fmt(r[f"{c} mean"], r[f"{c} std"], c) for c in COLUMNS),
+                         "" if pd.isna(r.get("effect", float("nan"))) else f"{r['effect']:+.1f} vs {r['baseline']}",
+                         r.get("class") if isinstance(r.get("class"), str) else "",
+                         f"{r['train_h_per_run']:.2f}", f"{r['eval_min_per_run']:.1f}", f"{r['steps_per_s']:.0f}"])
+        lines += io.markdown_table(head, body) + [""]
+    lines += ["## The outcome, by the rule", "", f"**{verdict}**: {OUTCOME_WORDS[verdict]}."]
+    if missing:
+        lines += ["", "Cells without runs: " + ", ".join(missing) + "."]
+    return "\n".join(lines) + "\n"
+
+
+def run_costs(run_json_paths) -> pd.DataFrame:
+    """Per run (its run.json or committed copy): the keys of a run, train_steps, train_time_s, eval_time_s,
+    train_steps_per_s."""
+    import json
+
+    rows = []
+    for path in run_json_paths:
+        run = json.loads(Path(path).read_text())
+        rows.append({**run["cell"], "train_steps": run["hyperparameters"]["train_steps"],
+                     **{k: run[k] for k in ("train_time_s", "eval_time_s", "train_steps_per_s")}})
+    return pd.DataFrame(rows)
+
+
+def write_screen(runs: pd.DataFrame, costs: pd.DataFrame, rule: dict, expected: list[tuple[str, str]], out_prefix,
+                 title: str, about: str, descriptions: dict[str, str]) -> tuple[pd.DataFrame, str]:
+    """`<out_prefix>.csv` (a row per cell) and `.md` (tables and the outcome), each written atomically.
+    `expected`: every (method, variant) the config runs, so that the outcome waits for missing ones."""
+    cells = cell_table(runs, costs, rule)
+    verdict, missing = outcome(cells, rule, expected)
+    out_prefix = Path(out_prefix)
+    with io.atomic_path(out_prefix.with_suffix(".csv")) as tmp:
+        cells.assign(outcome=verdict).to_csv(tmp, index=False, float_format="%.5g")
+    with io.atomic_path(out_prefix.with_suffix(".md")) as tmp:
+        Path(tmp).write_text(render_markdown(cells, rule, verdict, missing, title, about, descriptions))
+    return cells, verdict

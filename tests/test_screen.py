@@ -1,0 +1,78 @@
+"""The scale-or-reading screen read by its declared rule (cgcivl.report.screen), on hand-made runs."""
+import pandas as pd
+import pytest
+
+from cgcivl.report import screen as S
+from cgcivl.report.ablation import COLUMNS
+
+RULE = {"baseline": "default", "readings": ["r1", "eta0"], "scale_baseline": "size-default", "scale": ["size-d", "size-f"],
+        "method": "cgcivl", "large": 20.0, "none": 10.0}
+
+
+@pytest.mark.parametrize("effect, cls", [(20.0, "large"), (35.0, "large"), (19.9, "small"), (10.0, "small"),
+                                         (9.9, "none"), (-9.9, "none"), (-10.0, "worse")])
+def test_effect_classes_at_the_rules_bounds(effect, cls):
+    assert S.effect_class(effect, 20.0, 10.0) == cls
+
+
+def runs(successes: dict) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """ablation-style rows and costs from {(method, variant): [success per seed 6, 7, 8, ...]}."""
+    rows, costs = [], []
+    for (method, variant), values in successes.items():
+        for seed, success in zip((6, 7, 8), values):
+            keys = {"method": method, "dataset": "d", "variant": variant, "seed": seed}
+            rows.append({**keys, **{c: 0.5 for c in COLUMNS}, "success": success})
+            costs.append({**keys, "train_steps": 1000, "train_time_s": 3600.0, "eval_time_s": 60.0,
+                          "train_steps_per_s": 100.0})
+    return pd.DataFrame(rows), pd.DataFrame(costs)
+
+
+BASE = {("cgcivl", "default"): [30, 30, 30], ("cgcivl", "size-default"): [20, 30, 40], ("qrl", "default"): [60, 60, 60],
+        ("qrl", "size-default"): [40, 40, 40], ("qrl", "size-d"): [90, 90, 90]}
+
+
+def read(successes):
+    r, c = runs({**BASE, **successes})
+    cells = S.cell_table(r, c, RULE)
+    return cells, S.outcome(cells, RULE, sorted({*BASE, *successes}))
+
+
+def test_effects_are_read_against_the_cells_baseline_on_the_same_seeds():
+    cells, _ = read({("cgcivl", "r1"): [40, 50, 60], ("cgcivl", "eta0"): [30, 30, 30], ("cgcivl", "size-d"): [50, 60, 70],
+                     ("cgcivl", "size-f"): [45]})
+    effect = cells.set_index(["method", "variant"])
+    assert effect.loc[("cgcivl", "r1"), "effect"] == pytest.approx(20.0)  # 50 - A's 30
+    assert effect.loc[("cgcivl", "size-d"), "effect"] == pytest.approx(30.0)  # 60 - size-default's 30
+    assert effect.loc[("cgcivl", "size-f"), "effect"] == pytest.approx(25.0)  # seed 6 only: 45 - 20
+    assert effect.loc[("qrl", "size-d"), "effect"] == pytest.approx(50.0)  # QRL's own 75k cell
+    assert pd.isna(effect.loc[("qrl", "default")].get("effect"))  # QRL beside A: no effect of its own
+    assert effect.loc[("cgcivl", "r1"), "success std"] == pytest.approx(8.16497, rel=1e-5)  # ddof 0
+
+
+@pytest.mark.parametrize("reading, scale, verdict", [
+    ([55, 55, 55], [30, 30, 30], "reading"), ([30, 30, 30], [60, 60, 60], "scale"),
+    ([55, 55, 55], [60, 60, 60], "both"), ([45, 45, 45], [45, 45, 45], "neither")])
+def test_the_outcome_follows_the_declared_rule(reading, scale, verdict):
+    _, (got, missing) = read({("cgcivl", "r1"): reading, ("cgcivl", "eta0"): [30, 30, 30], ("cgcivl", "size-d"): scale,
+                              ("cgcivl", "size-f"): [20]})
+    assert (got, missing) == (verdict, [])
+
+
+def test_the_outcome_waits_for_every_cell_the_rule_reads():
+    r, c = runs({**BASE, ("cgcivl", "r1"): [90, 90, 90]})
+    cells = S.cell_table(r, c, RULE)
+    got, missing = S.outcome(cells, RULE, sorted({*BASE, ("cgcivl", "r1"), ("cgcivl", "eta0"), ("cgcivl", "size-d")}))
+    assert got == "pending" and missing == ["cgcivl eta0", "cgcivl size-d"]
+    r, c = runs({**BASE, ("cgcivl", "r1"): [90, 90, 90]})
+    r, c = r[~((r.variant == "default") & (r.seed == 8))], c[~((c.variant == "default") & (c.seed == 8))]
+    cells = S.cell_table(r, c, RULE)  # A lacks seed 8: r1's effect cannot be read yet
+    assert cells.set_index(["method", "variant"]).loc[("cgcivl", "r1"), "class"] == "pending"
+
+
+def test_the_rendered_screen_states_the_rule_and_the_outcome(tmp_path):
+    r, c = runs({**BASE, ("cgcivl", "r1"): [55, 55, 55], ("cgcivl", "eta0"): [30, 30, 30],
+                 ("cgcivl", "size-d"): [30, 30, 30], ("cgcivl", "size-f"): [20]})
+    cells, verdict = S.write_screen(r, c, RULE, sorted({*BASE, ("cgcivl", "r1")}), tmp_path / "screen", "t", "a", {})
+    text = (tmp_path / "screen.md").read_text()
+    assert verdict == "reading" and "**reading**" in text and "+25.0 vs default" in text and "large" in text
+    assert pd.read_csv(tmp_path / "screen.csv").outcome.eq("reading").all()
