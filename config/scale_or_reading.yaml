@@ -15,7 +15,8 @@
 #   2. scale, 75k steps (the default scale's), CGCIVL, HIQL and QRL, each beside `size-default`:
 #        size-d  batch 1024, the default networks
 #        size-e  the paper's networks (value 512x3; actor 512x3, CGCIVL's 256x2; latent 512), batch 128
-#        size-f  the paper's size (both), seed 6 only
+#        size-f  the paper's size (both), seed 6 only; CGCIVL and QRL only, as the rule says where a run's
+#                estimate passes 10 hours (CGCIVL's: 13.5 h, BENCHMARKS.md "Cells of a config")
 #   snakemake --cores 2 screen --configfile config/scale_or_reading.yaml   # -> paper_figs/scale_or_reading/
 name: scale_or_reading
 methods: [qrl, hiql, cgcivl]
@@ -43,10 +44,9 @@ named_variants:
                               hiql: {actor_hidden_dims: [512, 512, 512]},
                               cgcivl: {actor_hidden_dims: [256, 256], latent_dim: 512}},
            description: "E: 75k steps, the paper's networks, batch 128"}
-  size-f: {methods: [qrl, hiql, cgcivl], seeds: [6],
+  size-f: {methods: [qrl, cgcivl], seeds: [6],
            overrides: {train_steps: 75000, batch_size: 1024, value_hidden_dims: [512, 512, 512]},
            method_overrides: {qrl: {actor_hidden_dims: [512, 512, 512], latent_dim: 512},
-                              hiql: {actor_hidden_dims: [512, 512, 512]},
                               cgcivl: {actor_hidden_dims: [256, 256], latent_dim: 512}},
            description: "F: 75k steps, the paper's networks and batch 1024 (seed 6)"}
 data:

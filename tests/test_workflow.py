@@ -95,12 +95,13 @@ def test_families_scale_plans_the_expert_and_four_datasets(workdir):
 
 
 def test_the_scale_or_reading_screen_plans_its_cells_and_reads_them_by_its_rule(workdir):
-    """66 runs (readings at 200k, scale cells at 75k, the paper size on seed 6 only), each analysed; the
-    screen reads them all. Runs whose records are committed are not planned again."""
+    """65 runs (readings at 200k, scale cells at 75k, the paper size on seed 6 for CGCIVL and QRL only), each
+    analysed; the screen reads them all. Runs whose records are committed are not planned again."""
     out = snakemake(workdir, "-n", "--cores", "2", "screen", "--configfile", "config/scale_or_reading.yaml").stdout
     jobs = {m.group(1): int(m.group(2)) for m in re.finditer(r"^(\w+)\s+(\d+)$", out, re.M)}
-    assert jobs["screen"] == 1 and jobs.get("train", 0) <= 66 and jobs.get("train", 0) == jobs.get("value_analysis", 0)
+    assert jobs["screen"] == 1 and jobs.get("train", 0) <= 65 and jobs.get("train", 0) == jobs.get("value_analysis", 0)
     assert "runs/cgcivl/pointmaze-large-stitch-v0/size-f/seed7/" not in out  # the paper size: seed 6 only
+    assert "runs/hiql/pointmaze-large-stitch-v0/size-f/" not in out  # and not HIQL's (over 10 h a run)
 
 
 def dry_run_jobs(root, *args) -> dict[str, int]:
