@@ -55,7 +55,7 @@ data:
 run:
   log_interval: 1000
   eval_interval: 25000
-  checkpoint_interval: 25000   # a killed job resumes from its last evaluation where results/ is kept
+  checkpoint_interval: 5000    # a killed job loses at most 5k steps where results/ is kept (size-f CGCIVL: ~55 min)
   train_threads: 1
   pin_cores: true
   progress: true
