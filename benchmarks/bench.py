@@ -508,7 +508,7 @@ def bench_profile(sizes, baseline: str, methods=None) -> list[dict]:
     """The 2-core default profile's throughput, before and now, per agent: `baseline`'s code as the
     default run trained it (two jobs side by side, each free to use every core) against this tree's as
     config.yaml trains it now (two jobs, each pinned to a core of its own: run.pin_cores). Seed-steps/s of
-    the machine and the ratio; the default scale's step count is re-chosen from these ratios."""
+    the machine and the ratio; the default scale's step count was chosen from these ratios."""
     from cgcivl.agents import AGENTS
 
     cores = sorted(os.sched_getaffinity(0))

@@ -9,6 +9,7 @@ from __future__ import annotations
 import contextlib
 import datetime
 import errno
+import functools
 import glob
 import hashlib
 import importlib.metadata
@@ -131,17 +132,71 @@ def package_versions() -> dict[str, str]:
 
 def git_commit() -> str:
     """The commit of the cgcivl checkout, with '-dirty' when tracked files differ from it."""
-    root = Path(__file__).resolve().parent.parent
-
-    def git(*args):
-        return subprocess.run(["git", "-C", str(root), *args], capture_output=True, text=True, check=True).stdout
-
     try:
-        commit = git("rev-parse", "HEAD").strip()
-        dirty = bool(git("status", "--porcelain", "--untracked-files=no").strip())
+        commit = _git("rev-parse", "HEAD").strip()
+        dirty = bool(_git("status", "--porcelain", "--untracked-files=no").strip())
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
     return commit + ("-dirty" if dirty else "")
+
+
+REPO_ROOT = Path(__file__).resolve().parent.parent
+# What a run's numbers depend on besides its hyperparameters (its config hash), seed, dataset and packages:
+# the code training and evaluation read. Its fingerprint (`code_fingerprint`) is recorded with every run.
+TRAINING_CODE = ("cgcivl/agents", "cgcivl/nets.py", "cgcivl/sampling.py", "cgcivl/train.py", "cgcivl/evaluate.py",
+                 "cgcivl/data/format.py", "workflow/scripts/train.py")
+TRAINING_CODE_WORDS = "the files under " + ", ".join(TRAINING_CODE)
+# What a rendered report depends on besides the runs it reads: the code and configuration that render it.
+RENDER_CODE = ("Snakefile", "cgcivl", "config", "workflow")
+
+
+def _git(*args, root: Path = REPO_ROOT) -> str:
+    return subprocess.run(["git", "-C", str(root), *args], capture_output=True, text=True, check=True).stdout
+
+
+def _blob_id(content: bytes) -> str:
+    """git's id of a file's content (what `git ls-tree` lists), so a working tree and a commit compare."""
+    return hashlib.sha1(b"blob %d\0" % len(content) + content).hexdigest()
+
+
+def _fingerprint(entries: dict[str, str]) -> str:
+    return hashlib.sha256("".join(f"{p} {b}\n" for p, b in sorted(entries.items())).encode()).hexdigest()[:16]
+
+
+def code_fingerprint(paths=TRAINING_CODE, root: Path = REPO_ROOT) -> str:
+    """A short hash of the Python files under `paths` as the checkout holds them now (committed or not)."""
+    files = {}
+    for path in paths:
+        found = [root / path] if (root / path).is_file() else sorted((root / path).rglob("*.py"))
+        files.update({f.relative_to(root).as_posix(): _blob_id(f.read_bytes()) for f in found
+                      if "__pycache__" not in f.parts})
+    return _fingerprint(files)
+
+
+@functools.lru_cache(maxsize=None)
+def code_fingerprint_at(commit: str, paths=TRAINING_CODE, root: Path = REPO_ROOT) -> str | None:
+    """`code_fingerprint` of `paths` as commit `commit` holds them (None where git does not know it)."""
+    try:
+        listing = _git("ls-tree", "-r", commit, "--", *paths, root=root)
+    except (OSError, subprocess.CalledProcessError):
+        return None
+    entries = {}
+    for line in listing.splitlines():
+        meta, path = line.split("\t", 1)
+        if path.endswith(".py"):
+            entries[path] = meta.split()[2]
+    return _fingerprint(entries)
+
+
+def code_commit(paths=RENDER_CODE, root: Path = REPO_ROOT) -> str:
+    """The commit that last changed `paths`, with '-dirty' where the checkout's copies differ from HEAD's:
+    what a render names as its maker, the same before and after commits that only add its outputs."""
+    try:
+        commit = _git("log", "-1", "--format=%H", "--", *paths, root=root).strip()
+        dirty = bool(_git("status", "--porcelain", "--untracked-files=no", "--", *paths, root=root).strip())
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+    return (commit or "unknown") + ("-dirty" if dirty else "")
 
 
 # Vector extensions XLA's CPU code generation targets when the host has them: runs of the same code, config
@@ -161,10 +216,20 @@ def cpu_description() -> dict:
     return {"cpu_model": fields.get("model name", ""), "vector_flags": [f for f in VECTOR_FLAGS if f in flags]}
 
 
+def made_by_code(record: dict, root: Path = REPO_ROOT) -> str | None:
+    """The training-code fingerprint of the run a record (run.json) describes: as it records it, else of its
+    recorded commit where that is clean and known to git; None where neither tells."""
+    commit = record.get("git_commit") or ""
+    if record.get("training_code") or commit.endswith("-dirty") or commit in ("", "unknown"):
+        return record.get("training_code")
+    return code_fingerprint_at(commit, root=root)
+
+
 def provenance() -> dict:
     """What every result records beside its config and seed."""
     return {
         "git_commit": git_commit(),
+        "training_code": code_fingerprint(),
         "versions": package_versions(),
         "machine": {"platform": platform.platform(), "processor": platform.machine(), "cpus": os.cpu_count(),
                     **cpu_description()},

@@ -102,15 +102,25 @@ class Records:
 
     # Whether a record stands for what it records.
     def stands(self, cell: C.Cell) -> bool:
-        """Whether the cell's committed rows were written under the hyperparameters the config now gives it."""
+        """Whether the cell has committed rows and they stand for it (`why_not_standing`)."""
+        return self.committed_rows(cell).exists() and self.why_not_standing(cell) is None
+
+    def why_not_standing(self, cell: C.Cell) -> str | None:
+        """Why the cell's committed rows do not stand for its run: unreadable, cut short (their last step
+        short of the cell's training steps), or written under other hyperparameters than the config now
+        gives the cell; None where they stand or there are none."""
         rows = self.committed_rows(cell)
         if not rows.exists():
-            return False
+            return None
         key = (cell, rows.stat().st_mtime_ns)  # a run's rows and its other records ask the same question
         if key not in self._verdicts:
-            made_under = set(pd.read_csv(rows, usecols=["config_hash"], dtype=str)["config_hash"])
-            self._verdicts[key] = made_under == {C.config_hash(C.resolve(self.config, cell))}
+            self._verdicts[key] = _rows_verdict(rows, C.resolve(self.config, cell))
         return self._verdicts[key]
+
+    def training_code(self, cell: C.Cell) -> str | None:
+        """The fingerprint of the training code that made the cell's committed run (`io.made_by_code`)."""
+        path = self.committed_run_json(cell)
+        return io.made_by_code(json.loads(path.read_text()), self.root.resolve()) if path.exists() else None
 
     def sidecar_stands(self, dataset: str) -> bool:
         committed = self.committed_sidecar(dataset)
@@ -171,6 +181,41 @@ class Records:
         """A run's other records stand in for its files while its rows do (a copy without rows stands for
         nothing); where the committed copy is missing, the run's own file is made (which trains the run)."""
         return self._pick(made, committed, lambda: committed.exists() and self.rows(cell) != self.eval_path(cell))
+
+
+def _rows_verdict(rows: Path, hp: dict) -> str | None:
+    """Why committed rows do not stand for a cell of hyperparameters `hp` (None: they do)."""
+    try:
+        frame = pd.read_csv(rows, dtype={"config_hash": str})
+        steps = pd.to_numeric(frame["step"], errors="raise")
+        made_under = set(frame["config_hash"].dropna())
+    except (ValueError, KeyError, pd.errors.ParserError) as err:
+        return f"unreadable ({type(err).__name__}: {str(err).splitlines()[0] if str(err) else 'no detail'})"
+    if frame.empty or steps.max() < hp["train_steps"]:
+        return f"cut short (rows end at step {int(steps.max()) if len(steps) else 0} of {hp['train_steps']})"
+    if made_under != {C.config_hash(hp)}:
+        return f"made under other hyperparameters (config hash {', '.join(sorted(made_under))}; now {C.config_hash(hp)})"
+    return None
+
+
+def record_notes(records: Records, cells: list[C.Cell]) -> list[str]:
+    """What a render from committed records should say before any job runs: each record that does not stand
+    (its run is then trained) with the reason, and how many standing records were made by other training
+    code than the checkout's (they stand by their config hash; their numbers are that code's)."""
+    if not records.enabled:
+        return []
+    notes = [f"committed record {records.committed_rows(c)} does not stand ({why}): its run is planned"
+             for c in cells if (why := records.why_not_standing(c))]
+    here = io.code_fingerprint(root=records.root.resolve())
+    made_by = [records.training_code(c) for c in cells if records.stands(c)]
+    other = [fp for fp in made_by if fp != here]
+    if other:
+        unknown = sum(fp is None for fp in other)
+        notes.append(f"{len(other)} of the {len(made_by)} runs read from committed records were trained by other "
+                     f"training code than this checkout's ({here}; {io.TRAINING_CODE_WORDS})"
+                     + (f", {unknown} of them by code their records do not identify" if unknown else "")
+                     + ": they stand by their hyperparameters; provenance.json lists them")
+    return notes
 
 
 def _file_hashes(sidecar: Path) -> dict[str, str]:

@@ -49,6 +49,6 @@ figures:                  # the paper's figures at this scale
 analysis:                 # Section 3's value analysis (section3.md), as the paper's: large-stitch, seed 0
   report_seeds: [0]
   report_datasets: [pointmaze-large-stitch-v0]
-report:                   # rule reproduction sets the first default run's Table 1 beside this one
+report:                   # rule reproduction sets the 50k-step default run's Table 1 beside this one
   previous: {table1: paper_figs/default/before-fix/table1.csv,
-             label: "the first default run (50k steps, before CGCIVL's open choices were re-chosen)"}
+             label: "the 50k-step default run (before CGCIVL's open choices were chosen by value accuracy)"}

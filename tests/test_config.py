@@ -300,7 +300,7 @@ def test_describe_says_what_runs_a_caption_covers():
     cfg = C.load(REPO / "config" / "smoke.yaml")
     text = C.describe(cfg, C.cells(cfg))
     assert text.startswith("smoke scale: 7 methods, 2 datasets, 3 variants, seeds 0, 1 (36 runs); ")
-    assert "500 gradient steps, batch 256, 2 episodes per task" in text and "last 1 evaluation" in text
+    assert "500 gradient steps, batch 256, 2 episodes per task" in text and text.endswith("a run's number is its last evaluation")
     long = C.load(REPO / "config" / "long.yaml")
     assert "1,000,000 gradient steps" in C.describe(long, C.cells(long))
     one = C.describe(cfg, [C.Cell("gcivl", "pointmaze-medium-stitch-v0", "default", 0)])

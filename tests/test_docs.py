@@ -9,7 +9,8 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[1]
 DOCS = ["README.md", "REPRODUCTION.md", "BENCHMARKS.md", "results/README.md", "paper_figs/README.md",
-        "paper_figs/default/before-fix/README.md"]
+        "paper_figs/default/before-fix/README.md", "workflow/README.md", "config/README.md", "cgcivl/data/README.md",
+        "cgcivl/agents/README.md", "cgcivl/report/README.md"]
 TOP_LEVEL = ("cgcivl/", "config/", "workflow/", "tests/", "benchmarks/", "paper_figs/", ".ci/")
 
 
@@ -48,14 +49,14 @@ def test_the_path_finder_sees_paths_and_skips_placeholders():
     assert not_yet_run("paper_figs/smoke/table1.md") and not not_yet_run("paper_figs/default/nope.md")
 
 
-def test_readme_shows_table1_rows_as_rendered():
-    readme = (REPO / "README.md").read_text().splitlines()
-    shown = [line for line in readme if line.startswith("| pointmaze")]
+def test_reproduction_shows_table1_rows_as_rendered():
+    doc = (REPO / "REPRODUCTION.md").read_text().splitlines()
+    shown = [line for line in doc if line.startswith("| pointmaze")]
     rendered = {source: (REPO / source).read_text().splitlines()
                 for source in ("paper_figs/default/table1.md", "paper_figs/long/table1.md")}
     assert len(shown) == 8 + 1  # the default's six rows and two averages, the long scale's row
     stale = [line for line in shown if not any(line in lines for lines in rendered.values())]
-    assert not stale, f"README shows Table 1 rows that the rendered tables do not have: {stale}"
+    assert not stale, f"REPRODUCTION.md shows Table 1 rows that the rendered tables do not have: {stale}"
 
 
 def test_readme_states_the_default_table1_cost_the_records_sum_to():
@@ -64,7 +65,7 @@ def test_readme_states_the_default_table1_cost_the_records_sum_to():
     collection = sum(json.loads(p.read_text())["wall_time_s"]
                      for p in (REPO / "paper_figs" / "default" / "datasets").glob("*.npz.json"))
     readme = (REPO / "README.md").read_text()
-    job_hours = table1["wall_time_s"].sum() / 3600
+    job_hours = table1[["compile_time_s", "train_time_s", "eval_time_s"]].sum().sum() / 3600  # README's job-hour
     stated = (f"Table 1's {len(table1)} runs took {job_hours:.1f} job-hours", f"about {job_hours / 2:.1f} h on",
               f"after {collection / 60:.0f} min of dataset collection")
     for text in stated:

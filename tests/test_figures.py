@@ -1,4 +1,5 @@
 """Figures from synthetic Parquet with known values (the smoke workflow renders them from real runs)."""
+import matplotlib
 import numpy as np
 import pandas as pd
 import pytest
@@ -98,6 +99,30 @@ def test_curves_colour_each_method_as_every_figure_does_with_one_legend(tmp_path
     bold = {line.get_label(): line.get_color() for line in panels[0].lines if not line.get_label().startswith("_")}
     assert bold == {"CRL (2 seeds)": figures.METHOD_COLOURS["crl"], "CGCIVL (2 seeds)": figures.METHOD_COLOURS["cgcivl"]}
     assert "500 gradient steps" in fig._suptitle.get_text()
+
+
+def test_sweeps_and_ablations_never_take_a_methods_colour_and_read_in_order(tmp_path, monkeypatch):
+    """Seven distinct method colours; sweep values (and Fig. 6's variants) in a sequential palette of their
+    own, dark to light in the sweep's order; plain step labels and no doubled parentheses in titles."""
+    methods = {c.lower() for c in figures.METHOD_COLOURS.values()}
+    assert len(methods) == len(figures.METHOD_COLOURS) == 7
+    for n in (2, 3, 4, 6):
+        sweep = figures.sweep_palette(n)
+        assert len(set(sweep)) == n and not {c.lower() for c in sweep} & methods
+        lightness = [sum(matplotlib.colors.to_rgb(c)) for c in sweep]
+        assert lightness == sorted(lightness)  # dark to light: an order the eye reads
+    assert [figures.step_label(x) for x in (0, 500, 25_000, 200_000, 1_000_000, 1_500_000)] == [
+        "0", "500", "25k", "200k", "1M", "1.5M"]
+    kept = _captured(monkeypatch)
+    paths = _sweep(tmp_path / "runs", "cgcivl", ["default", "nohf", "noqd"], DATASETS)
+    figures.fig6(paths, {"datasets": DATASETS}, tmp_path / "fig6", "smoke scale, 500 gradient steps")
+    (fig,) = kept
+    text = fig._suptitle.get_text()
+    assert text.startswith("Fig. 6: ablations of CGCIVL\n") and ") (" not in text and "((" not in text
+    handles = {t.get_text(): h.get_color() for t, h in zip(fig.legends[0].get_texts(), fig.legends[0].legend_handles)}
+    assert list(handles) == ["CGCIVL", "CGCIVL w/o HF", "CGCIVL w/o QD"]
+    assert list(handles.values()) == figures.sweep_palette(3)
+    assert fig.axes[0].xaxis.get_major_formatter()(1_000_000, 0) == "1M"
 
 
 def test_figure_refuses_missing_datasets(tmp_path):

@@ -7,7 +7,7 @@ import yaml
 
 from cgcivl import config as C
 from cgcivl import io
-from cgcivl.records import Records, check, export, main, merged_config, portable_record
+from cgcivl.records import Records, check, export, main, merged_config, portable_record, record_notes
 from cgcivl.results import load_curves, load_finals
 
 from conftest import REPO
@@ -174,3 +174,53 @@ def test_a_dataset_collected_again_to_other_bytes_replaces_its_record_and_to_the
     collected("bbb", 5.0)  # other bytes
     assert str(committed) in map(str, export(records, [cell]))
     assert json.loads(committed.read_text())["files"][f"{cell.dataset}.npz"]["sha256"] == "bbb"
+
+
+def test_a_record_cut_short_or_unreadable_does_not_stand_and_is_named_with_its_reason(tmp_path):
+    records = Records(small_config(), root=tmp_path)
+    cell = C.Cell("qrl", "pointmaze-medium-stitch-v0", "default", 0)
+    finished_run(records, cell, successes=((250, 1), (500, 2)))
+    export(records, [cell])
+    rows = records.committed_rows(cell)
+    assert records.stands(cell) and records.why_not_standing(cell) is None
+    full = rows.read_text()
+    rows.write_text(full.splitlines()[0] + "\n" + full.splitlines()[1] + "\n")  # the first evaluation only
+    assert not records.stands(cell)
+    assert records.why_not_standing(cell) == "cut short (rows end at step 250 of 500)"
+    rows.write_text(full[: len(full) // 3].rsplit(",", 1)[0] + ',"unfinished\n')
+    assert records.why_not_standing(cell).startswith("unreadable (")
+    rows.write_text(full.replace(C.config_hash(C.resolve(records.config, cell)), "0123456789abcdef"))
+    assert records.why_not_standing(cell).startswith("made under other hyperparameters (config hash 0123456789abcdef")
+    notes = record_notes(records, [cell])
+    assert len(notes) == 1 and str(rows) in notes[0] and "its run is planned" in notes[0]
+    rows.write_text(full)
+    assert records.stands(cell) and record_notes(records, [cell]) == [
+        "1 of the 1 runs read from committed records were trained by other training code than this checkout's "
+        f"({io.code_fingerprint(root=tmp_path)}; {io.TRAINING_CODE_WORDS}), 1 of them by code their records do not "
+        "identify: they stand by their hyperparameters; provenance.json lists them"]  # its commit "abc" is unknown
+
+
+def test_the_training_code_of_a_record_is_its_own_or_its_clean_commits(tmp_path):
+    """A run's training code: the fingerprint its run.json records, else that of its commit's files (git),
+    which equals the working tree's fingerprint where the tree holds that commit's files."""
+    import subprocess
+
+    repo = tmp_path / "repo"
+    (repo / "cgcivl" / "agents").mkdir(parents=True)
+    (repo / "cgcivl" / "agents" / "a.py").write_text("x = 1\n")
+    (repo / "cgcivl" / "report.py").write_text("not training code\n")
+    git = lambda *a: subprocess.run(["git", "-C", str(repo), *a], check=True, capture_output=True, text=True).stdout  # noqa: E731
+    git("init", "-q")
+    git("add", ".")
+    git("-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qm", "one")
+    first = git("rev-parse", "HEAD").strip()
+    here = io.code_fingerprint(root=repo)
+    assert io.code_fingerprint_at(first, root=repo) == here
+    (repo / "cgcivl" / "report.py").write_text("changed, but not training code\n")
+    assert io.code_fingerprint(root=repo) == here
+    (repo / "cgcivl" / "agents" / "a.py").write_text("x = 2\n")
+    assert io.code_fingerprint(root=repo) != here
+    assert io.made_by_code({"git_commit": first}, root=repo) == here
+    assert io.made_by_code({"git_commit": first + "-dirty"}, root=repo) is None
+    assert io.made_by_code({"git_commit": first, "training_code": "f00"}, root=repo) == "f00"
+    assert io.made_by_code({"git_commit": "0" * 40}, root=repo) is None  # not a commit git knows

@@ -439,10 +439,14 @@ def test_changing_one_hyperparameter_reruns_only_its_cells(workdir):
     assert re.search(r"^train\s+1$", out, re.M) and "method=gcivl" in out and "method=gcbc" not in out
 
 
+USER_DOCS = ("README.md", "workflow/README.md", "config/README.md", "cgcivl/data/README.md", "cgcivl/agents/README.md",
+             "cgcivl/report/README.md")
+
+
 def readme_commands() -> list[list[str]]:
-    """The snakemake commands of README's fenced code blocks, as written: continuation lines joined,
-    comments cut, each command of an `a && b` chain on its own."""
-    blocks = re.findall(r"```(?:bash|sh)\n(.*?)```", (REPO / "README.md").read_text(), re.S)
+    """The snakemake commands of the user docs' fenced code blocks (README and the pages it links), as
+    written: continuation lines joined, comments cut, each command of an `a && b` chain on its own."""
+    blocks = [b for doc in USER_DOCS for b in re.findall(r"```(?:bash|sh)\n(.*?)```", (REPO / doc).read_text(), re.S)]
     commands = []
     for line in "\n".join(blocks).replace("\\\n", " ").splitlines():
         for part in re.split(r"\s&&\s", re.split(r"\s#\s", line)[0]):
@@ -476,7 +480,7 @@ def targets_after_configfile(command: str) -> list[str]:
 
 
 def test_no_documented_command_puts_a_target_after_configfile():
-    docs = [REPO / "README.md", REPO / "REPRODUCTION.md", REPO / "BENCHMARKS.md", REPO / "Snakefile",
+    docs = [*(REPO / d for d in USER_DOCS), REPO / "REPRODUCTION.md", REPO / "BENCHMARKS.md", REPO / "Snakefile",
             *(REPO / "config").glob("*.yaml"), *(REPO / "workflow").rglob("*.smk"), *(REPO / "workflow").rglob("*.yaml")]
     slips = []
     for path in docs:
@@ -499,3 +503,22 @@ def test_lint_reports_only_the_items_the_snakefile_explains(workdir):
     assert kinds <= explained, kinds - explained
     for kind in explained:  # each explained in the Snakefile's comment
         assert kind.rstrip(".") in (workdir / "Snakefile").read_text()
+
+
+RENDER_RULES = ("table1", "curves", "section3_report", "reproduction", "provenance", "performance_profile")
+
+
+def test_rendering_the_committed_records_leaves_a_fresh_clone_clean(tmp_path):
+    """README's promise for the committed results: rendered again from their records in a fresh clone, every
+    output comes out byte for byte as committed (no clock, no machine, a clean commit in its provenance), so
+    `git status` stays clean. On the long scale's records (its whole `all`, every render rule forced)."""
+    clone = tmp_path / "clone"
+    subprocess.run(["git", "clone", "-q", "--no-hardlinks", str(REPO), str(clone)], check=True)
+    env = {**os.environ, "PYTHONPATH": str(clone)}  # the clone's own package, as its checkout holds it
+    proc = subprocess.run([*SNAKEMAKE, "--cores", "2", "--configfile", "config/long.yaml", "--forcerun", *RENDER_RULES,
+                           "--", "all"], cwd=clone, env=env, capture_output=True, text=True, timeout=1200)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert re.search(r"^table1\s+1$", proc.stdout + proc.stderr, re.M), "the render ran no table1 job"
+    assert "train" not in re.findall(r"^(\w+)\s+\d+$", proc.stdout + proc.stderr, re.M)  # records only
+    status = subprocess.run(["git", "-C", str(clone), "status", "--porcelain"], capture_output=True, text=True).stdout
+    assert status == "", f"the render changed tracked files:\n{status}"

@@ -37,8 +37,14 @@ def describe(cfg: dict, cells_: list[Cell]) -> str:
             f"{span((hp['train_steps'] for hp in hps), '{:,}')} gradient steps, "
             f"batch {span(hp['batch_size'] for hp in hps)}, "
             f"{span(hp['eval_episodes'] for hp in hps)} episodes per task on tasks "
-            f"{', '.join(map(str, cfg['eval']['tasks']))}{capped()}{widths()}; a run's number is the mean of its last "
-            f"{counted(cfg['eval']['final_evals'], 'evaluation')}")
+            f"{', '.join(map(str, cfg['eval']['tasks']))}{capped()}{widths()}; {run_number(cfg['eval']['final_evals'])}")
+
+
+def run_number(final_evals: int) -> str:
+    """What a run's number is: 'a run's number is the mean of its last 2 evaluations' (or its last one)."""
+    if final_evals == 1:
+        return "a run's number is its last evaluation"
+    return f"a run's number is the mean of its last {counted(final_evals, 'evaluation')}"
 
 
 def scale_label(cfg: dict, cells_: list[Cell]) -> str:

@@ -10,6 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import matplotlib
+import matplotlib.ticker
 
 matplotlib.use("Agg")  # headless: files only
 import matplotlib.pyplot as plt  # noqa: E402
@@ -23,13 +24,39 @@ from cgcivl.report.table1 import METHOD_LABELS, METHODS, default_runs  # noqa: E
 from cgcivl.results import load_curves, load_finals  # noqa: E402
 
 INTERVAL = dict(errorbar=("ci", 95), n_boot=1000, seed=0)
-# One colour per method in every figure (seaborn's colour-blind palette; CGCIVL the strongest blue).
-METHOD_COLOURS = {"gcbc": "#949494", "gcivl": "#de8f05", "gciql": "#029e73", "qrl": "#d55e00", "crl": "#cc78bc",
-                  "hiql": "#ca9161", "cgcivl": "#0173b2"}
-ABLATION_STYLE = {  # Fig. 6 as in the paper: full (CGCIVL's blue), w/o HF (green), w/o QD (red)
-    "default": ("CGCIVL", METHOD_COLOURS["cgcivl"]), "nohf": ("CGCIVL (w/o HF)", "#029e73"),
-    "noqd": ("CGCIVL (w/o QD)", "#d55e00")}
+# One colour per method in every figure: Okabe and Ito's colour-blind-safe palette (its yellow, too faint on
+# white, left out), so that no two methods are hard to tell apart, with or without colour vision deficiency.
+METHOD_COLOURS = {"gcbc": "#999999", "gcivl": "#E69F00", "gciql": "#56B4E9", "qrl": "#009E73", "crl": "#D55E00",
+                  "hiql": "#CC79A7", "cgcivl": "#0072B2"}
+ABLATION_LABELS = {"default": "CGCIVL", "nohf": "CGCIVL w/o HF", "noqd": "CGCIVL w/o QD"}  # Fig. 6, the paper's
 PANELS_PER_ROW = 3
+
+
+def sweep_palette(n: int) -> list[str]:
+    """`n` colours for the values of a sweep (alpha, eta) or an ablation's variants, in order: viridis from
+    dark to light (sequential, colour-blind safe), its faint yellow end left out; none is a method's colour."""
+    return [matplotlib.colors.to_hex(c) for c in matplotlib.colormaps["viridis"](np.linspace(0.0, 0.8, n))]
+
+
+def step_label(x: float, _pos=None) -> str:
+    """A gradient-step count as an axis label: 0, 25k, 100k, 1M, 1.5M."""
+    if abs(x) >= 1e6:
+        return f"{x / 1e6:g}M"
+    return f"{x / 1e3:g}k" if abs(x) >= 1e3 else f"{x:g}"
+
+
+def steps_axis(ax) -> None:
+    """Plain step labels on the x axis (no '1e6' offset)."""
+    ax.xaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(step_label))
+
+
+def title(fig, headline: str, details: str) -> None:
+    """The figure's title: its headline, then what it shows (scale, seeds, shading) on lines of their own,
+    wrapped to the figure's width, so that the title never sets the width of the figure."""
+    import textwrap
+
+    width = max(40, int(fig.get_figwidth() * 11))
+    fig.suptitle("\n".join([headline, *textwrap.wrap(details, width)]), fontsize="medium")
 
 
 def variant_value(variant: str, prefix: str) -> float:
@@ -44,13 +71,17 @@ def short_name(dataset: str) -> str:
     return dataset.removesuffix("-v0")
 
 
+# No time stamps in the files: the same runs rendered by the same code give the same bytes.
+FILE_METADATA = {"png": {}, "pdf": {"CreationDate": None, "ModDate": None}}
+
+
 def save_figure(fig, out_prefix) -> list[Path]:
     """`<out_prefix>.png` and `.pdf`, each written atomically."""
     out = []
     for ext in ("png", "pdf"):
         path = Path(f"{out_prefix}.{ext}")
         with io.atomic_path(path) as tmp:
-            fig.savefig(tmp, format=ext, dpi=150, bbox_inches="tight")
+            fig.savefig(tmp, format=ext, dpi=150, bbox_inches="tight", metadata=FILE_METADATA[ext])
         out.append(path)
     plt.close(fig)
     return out
@@ -68,12 +99,14 @@ def _panels(n: int, width: float = 4.2, height: float = 3.5, sharey: bool = True
 
 
 def _one_legend(fig, axes) -> None:
-    """The panels' shared legend once, below them (each panel's own removed)."""
+    """The panels' shared legend once, below them, outside the data (each panel's own removed): two columns
+    under a single panel, four under several, so that the legend never sets the figure's width."""
     handles, labels = axes[0].get_legend_handles_labels()
     for ax in axes:
         if ax.get_legend() is not None:
             ax.get_legend().remove()
-    fig.legend(handles, labels, loc="outside lower center", ncol=min(len(labels), 4), frameon=False)
+    fig.legend(handles, labels, loc="outside lower center", ncol=min(len(labels), 2 if len(axes) == 1 else 4),
+               frameon=False)
 
 
 def _spread(seeds_per_point: pd.Series, band: str = "95% CI over seeds", per: str = "point") -> str:
@@ -109,27 +142,31 @@ def fig1(eval_paths, spec: dict, final_evals: int, out_prefix, scale: str, point
                      color=METHOD_COLOURS.get(spec["method"]), **INTERVAL)
         ax.set(title=short_name(dataset), xlabel=r"$\alpha$ (share of in-trajectory goals, Eq. 4)",
                ylabel="success rate (%)", ylim=(-2, 102), xlim=(-0.05, 1.05))
-    fig.suptitle(f"Fig. 1: {spec['method'].upper()} under varying $\\alpha$ ({scale}; "
-                 f"{_spread(runs.groupby(['dataset', 'alpha']).seed.nunique())})")
+    title(fig, f"Fig. 1: {spec['method'].upper()} under varying $\\alpha$",
+          f"{scale}; {_spread(runs.groupby(['dataset', 'alpha']).seed.nunique())}")
     return save_figure(fig, out_prefix)
 
 
-def curves_figure(eval_paths, datasets, hue_of, title: str, out_prefix, palette=None, labels=None,
+def curves_figure(eval_paths, datasets, hue_of, headline: str, scale: str, out_prefix, labels=None,
                   points=None) -> list[Path]:
-    """Learning curves, a panel per dataset; `hue_of(variant)` names each run's curve, the variant of the
-    sweep point it stands for where `points` are given (`results.as_points`)."""
+    """Learning curves, a panel per dataset, in `sweep_palette`'s colours; `hue_of(variant)` names each
+    run's curve, the variant of the sweep point it stands for where `points` are given
+    (`results.as_points`); `labels` orders the curves (default: by the number a label ends with)."""
     curves = load_curves(eval_paths, points)
-    _check_runs(curves, datasets, title)
+    _check_runs(curves, datasets, headline)
     curves["curve"] = [hue_of(v) for v in curves["variant"]]
-    order = list(dict.fromkeys(labels or sorted(curves["curve"].unique(), key=_natural)))
+    order = [c for c in dict.fromkeys(labels or sorted(curves["curve"].unique(), key=_natural))
+             if c in set(curves["curve"])]
+    palette = dict(zip(order, sweep_palette(len(order))))
     sns.set_theme(style="whitegrid")
     fig, axes = _panels(len(datasets))
     for ax, dataset in zip(axes, datasets):
         sns.lineplot(data=curves[curves.dataset == dataset], x="step", y="success", hue="curve",
                      hue_order=order, palette=palette, ax=ax, **INTERVAL)
         ax.set(title=short_name(dataset), xlabel="gradient steps", ylabel="success rate (%)", ylim=(-2, 102))
+        steps_axis(ax)
     _one_legend(fig, axes)
-    fig.suptitle(f"{title} ({_spread(curves.groupby(['dataset', 'curve', 'step']).seed.nunique())})")
+    title(fig, headline, f"{scale}; {_spread(curves.groupby(['dataset', 'curve', 'step']).seed.nunique())}")
     return save_figure(fig, out_prefix)
 
 
@@ -142,19 +179,17 @@ def _natural(label: str):
 
 def fig4(eval_paths, spec, out_prefix, scale: str, points=None) -> list[Path]:
     return curves_figure(eval_paths, spec["datasets"], lambda v: f"α={variant_value(v, 'alpha'):g}",
-                         f"Fig. 4: CGCIVL under varying α ({scale})", out_prefix, points=points)
+                         "Fig. 4: CGCIVL under varying α", scale, out_prefix, points=points)
 
 
 def fig5(eval_paths, spec, out_prefix, scale: str, points=None) -> list[Path]:
     return curves_figure(eval_paths, spec["datasets"], lambda v: f"η={variant_value(v, 'eta'):g}",
-                         f"Fig. 5: CGCIVL under varying η ({scale})", out_prefix, points=points)
+                         "Fig. 5: CGCIVL under varying η", scale, out_prefix, points=points)
 
 
 def fig6(eval_paths, spec, out_prefix, scale: str, points=None) -> list[Path]:
-    labels = [label for label, _ in ABLATION_STYLE.values()]
-    palette = {label: colour for label, colour in ABLATION_STYLE.values()}
-    return curves_figure(eval_paths, spec["datasets"], lambda v: ABLATION_STYLE[v][0],
-                         f"Fig. 6: ablations of CGCIVL ({scale})", out_prefix, palette, labels, points)
+    return curves_figure(eval_paths, spec["datasets"], ABLATION_LABELS.__getitem__, "Fig. 6: ablations of CGCIVL",
+                         scale, out_prefix, list(ABLATION_LABELS.values()), points)
 
 
 def curves(eval_paths, spec, out_prefix, scale: str) -> list[Path]:
@@ -177,8 +212,9 @@ def curves(eval_paths, spec, out_prefix, scale: str) -> list[Path]:
             ax.plot(mean.index, mean.values, color=METHOD_COLOURS[method], lw=2.2, marker="o", ms=3.5,
                     label=f"{METHOD_LABELS[method]} ({io.counted(seeds, 'seed')})")
         ax.set(title=short_name(dataset), xlabel="gradient steps", ylabel="success rate (%)", ylim=(-2, 102))
+        steps_axis(ax)
     _one_legend(fig, axes)
-    fig.suptitle(f"Success vs gradient steps ({scale}; bold: mean over seeds, thin: each seed)")
+    title(fig, "Success vs gradient steps", f"{scale}; bold: mean over seeds, thin: each seed")
     with io.atomic_path(Path(f"{out_prefix}.csv")) as tmp:
         runs.sort_values(["dataset", "method", "seed", "step"]).to_csv(tmp, index=False, float_format="%.4f")
     return save_figure(fig, out_prefix) + [Path(f"{out_prefix}.csv")]
@@ -203,7 +239,7 @@ def performance_profile(eval_paths, final_evals: int, out_prefix, scale: str) ->
         strata = [g.success.to_numpy() for _, g in mine.groupby("dataset")]
         profile, low, high = score_distribution(strata, PROFILE_TAUS)
         ax.plot(PROFILE_TAUS, profile, color=colour, lw=2,
-                label=f"{METHOD_LABELS[method]} ({len(mine)} runs, {len(strata)} datasets)")
+                label=f"{METHOD_LABELS[method]} ({io.counted(len(mine), 'run')}, {io.counted(len(strata), 'dataset')})")
         ax.fill_between(PROFILE_TAUS, low, high, color=colour, alpha=0.15, lw=0)
         rows += [{"method": method, "tau": t, "fraction": p, "ci_low": lo, "ci_high": hi, "n_runs": len(mine),
                   "n_datasets": len(strata)} for t, p, lo, hi in zip(PROFILE_TAUS, profile, low, high)]
@@ -211,9 +247,9 @@ def performance_profile(eval_paths, final_evals: int, out_prefix, scale: str) ->
         raise ValueError("performance_profile: no default-variant runs to profile")
     ax.set(xlabel=r"success rate threshold $\tau$ (%)", ylabel=r"fraction of runs with success $> \tau$",
            xlim=(0, 100), ylim=(-0.02, 1.02))
-    ax.legend(title=None, fontsize="small")
+    _one_legend(fig, [ax])
     seeds = runs.groupby(["method", "dataset"]).seed.nunique()
-    fig.suptitle(f"Performance profiles ({scale}; {_spread(seeds, '95% stratified-bootstrap CI', 'dataset')})")
+    title(fig, "Performance profiles", f"{scale}; {_spread(seeds, '95% stratified-bootstrap CI', 'dataset')}")
     with io.atomic_path(Path(f"{out_prefix}.csv")) as tmp:
         pd.DataFrame(rows).to_csv(tmp, index=False, float_format="%.4f")
     return save_figure(fig, out_prefix) + [Path(f"{out_prefix}.csv")]
@@ -232,17 +268,18 @@ def fig3(value_map_paths, out_prefix, scale: str) -> list[Path]:
         spacing = np.min(np.diff(np.unique(frame["x"]))) if frame["x"].nunique() > 1 else 1.0
         points = ax.scatter(frame["x"], frame["y"], c=frame["value"], cmap="viridis", vmin=low, vmax=high,
                             marker="s", s=_marker_area(ax, fig, spacing), linewidths=0)
-        ax.quiver(frame["x"], frame["y"], frame["action_x"], frame["action_y"], angles="xy",
-                  scale_units="xy", scale=1.6 / spacing, width=0.003, color="black", alpha=0.7)
+        ax.quiver(frame["x"], frame["y"], frame["action_x"], frame["action_y"], angles="xy",  # white, outlined:
+                  scale_units="xy", scale=1.6 / spacing, width=0.006, headwidth=3.5, color="white",  # seen on
+                  edgecolor="black", linewidth=0.4)  # the dark and the light ends of the colour map alike
         ax.plot(*meta["goal_xy"], marker="*", color="red", markersize=18, markeredgecolor="white")
         cell = meta["cell"]
         ax.set(title=f"{cell['method'].upper()} ({cell['variant']}, seed {cell['seed']}): {meta['value_name']}",
                xticks=[], yticks=[])
         ax.set_aspect("equal")
-    fig.colorbar(points, ax=axes, fraction=0.046, pad=0.02, label="estimated value (shared range)")
+    fig.colorbar(points, ax=axes, shrink=0.8, pad=0.02, label="estimated value (shared range)")
     cell = maps[0][1]["cell"]
-    fig.suptitle(f"Fig. 3: estimated values on {short_name(cell['dataset'])}, task {maps[0][1]['task_id']} "
-                 f"goal (red star); arrows: policy actions ({scale})")
+    title(fig, f"Fig. 3: estimated values on {short_name(cell['dataset'])}",
+          f"{scale}; task {maps[0][1]['task_id']}'s goal: the red star; arrows: the policy's actions")
     return save_figure(fig, out_prefix)
 
 

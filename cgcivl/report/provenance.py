@@ -60,9 +60,24 @@ def provenance(records: list[dict], config: dict) -> dict:
         "compute_s": {k: round(sum(r[k] for r in records), 1) for k in TIMINGS},
         "first_run_finished": min((r["finished"] for r in records), default=None),
         "last_run_finished": max((r["finished"] for r in records), default=None),
-        "rendered_by": io.provenance(),
-        "rendered": io.utc_now(),
+        "training_code": training_code(records),
+        # what rendered it: the commit that last changed the rendering code and configs (so that a commit
+        # adding only these outputs leaves it true) and the packages; no clock and no machine, so that a
+        # render of the same records by the same code writes the same file
+        "rendered_by": {"code": io.code_commit(), "versions": io.package_versions()},
     }
+
+
+def training_code(records: list[dict]) -> dict:
+    """The training code behind the runs (`io.made_by_code`) against this checkout's: its fingerprint, the
+    runs per fingerprint ("unknown" where a record does not tell), and the runs made by other code."""
+    here = io.code_fingerprint()
+    made = [(io.made_by_code(r) or "unknown", "/".join(str(r["cell"][k]) for k in RUN_KEYS)) for r in records]
+    counts = {}
+    for fp, _ in made:
+        counts[fp] = counts.get(fp, 0) + 1
+    return {"checkout": here, "files": list(io.TRAINING_CODE), "runs_per_fingerprint": dict(sorted(counts.items())),
+            "runs_by_other_code": sorted(run for fp, run in made if fp != here)}
 
 
 def write_provenance(run_paths, final_evals: int, config: dict, out_dir) -> pd.DataFrame:

@@ -1,4 +1,6 @@
 # The helpers the rules share (functions and constants; Snakemake's lint wants them apart from the rules).
+import sys
+
 from cgcivl.report.ablation import policy_value
 
 
@@ -56,6 +58,8 @@ def run_outputs(seeds):
 # the job's file under results/, or, for a config with report.records (config/records.yaml), the committed
 # record standing in for a run that is not here (cgcivl.records): a run with standing records is not trained.
 RECORDS = R.Records(config)
+for note in R.record_notes(RECORDS, C.all_cells(config)):  # before any job runs
+    print(f"note: {note}", file=sys.stderr)
 
 
 def rows_of(cells):
