@@ -245,7 +245,7 @@ def performance_profile(eval_paths, final_evals: int, out_prefix, scale: str) ->
                   "n_datasets": len(strata)} for t, p, lo, hi in zip(PROFILE_TAUS, profile, low, high)]
     if not rows:
         raise ValueError("performance_profile: no default-variant runs to profile")
-    ax.set(xlabel=r"success rate threshold $\tau$ (%)", ylabel=r"fraction of runs with success $> \tau$",
+    ax.set(xlabel=r"success rate threshold $\tau$ (%)", ylabel=r"fraction of runs above $\tau$",
            xlim=(0, 100), ylim=(-0.02, 1.02))
     _one_legend(fig, [ax])
     seeds = runs.groupby(["method", "dataset"]).seed.nunique()
