@@ -65,7 +65,7 @@ def test_table_means_stds_paper_and_not_run(tmp_path):
     assert {"dataset", "method", "n_seeds", "success_mean", "success_std", "paper_mean", "paper_std"} <= set(csv.columns)
     assert csv.loc[(csv.dataset == ds) & (csv.method == "hiql"), "success_mean"].isna().all()
     md = (tmp_path / "out" / "table1.md").read_text()
-    assert "**55.0 ± 5.0** (63 ± 6, -8.0)" in md and "not run (79 ± 15)" in md  # bold: the row's best
+    assert "**55.0 ± 5.0** (63 ± 6, -8.0)" in md and "not run (paper: 79 ± 15)" in md  # bold: the row's best
     tex = (tmp_path / "out" / "table1.tex").read_text()
     assert "\\toprule" in tex and "\\textbf{55.0$\\pm$5.0} (63)" in tex  # the row's only run cell is its best
 
@@ -100,7 +100,7 @@ def test_group_average_only_when_every_dataset_ran(tmp_path):
     assert avg.loc["gcivl", "paper_mean"] == pytest.approx(36.0)  # the paper's own average (63+45+0)/3
     assert avg.loc["hiql", "status"] == "not run" and np.isnan(avg.loc["hiql", "success_mean"])
     md = (tmp_path / "t1.md").read_text()
-    assert "| pointmaze | navigate | average performance | not run (13.00) | 50.0 (36.00) |" in md
+    assert "| pointmaze | navigate | average performance | not run (paper: 13.00) | 50.0 (36.00) |" in md
 
 
 def test_iqm_table_per_method(tmp_path):

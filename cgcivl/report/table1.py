@@ -172,11 +172,12 @@ def _ours(row, pm: str) -> str:
 
 def _cell_md(row) -> str:
     if row.row == "average":
-        ours = "not run" if row.status != "run" else f"{row.success_mean:.1f}"
-        return f"{ours} ({row.paper_mean:.2f})"
+        if row.status != "run":
+            return f"not run (paper: {row.paper_mean:.2f})"  # the number is the paper's alone
+        return f"{row.success_mean:.1f} ({row.paper_mean:.2f})"
     paper = f"{row.paper_mean:.0f} ± {row.paper_std:.0f}"
     if row.status != "run":
-        return f"not run ({paper})"
+        return f"not run (paper: {paper})"
     ours = _bold_md(_ours(row, " ± "), row.bold)
     return f"{ours} ({paper}, {row.diff:+.1f})"
 
