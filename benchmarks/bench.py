@@ -623,7 +623,7 @@ def render_markdown(records: list[dict]) -> str:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
+    parser = argparse.ArgumentParser(description=io.cli_description(__doc__))
     parser.add_argument("--json", action="store_true", help="one JSON record per measurement")
     parser.add_argument("--only", choices=GROUPS, action="append")
     parser.add_argument("--sizes", nargs="+", default=list(SIZE_CONFIGS), choices=list(SIZE_CONFIGS))

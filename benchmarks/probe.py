@@ -131,7 +131,7 @@ def peak_memory(kind: str, rows: int, ob_dim: int, act_dim: int, size_hp: dict) 
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
+    parser = argparse.ArgumentParser(description=" ".join(__doc__.strip().split("\n\n")[0].split()))
     commands = parser.add_subparsers(dest="command", required=True)
     train = commands.add_parser("train", help="one agent's training throughput and op count")
     train.add_argument("--tree", required=True, help="the checkout whose cgcivl package is measured")

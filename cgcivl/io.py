@@ -240,6 +240,11 @@ def utc_now() -> str:
     return datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
 
 
+def cli_description(doc: str) -> str:
+    """A command's --help description: its module docstring's first paragraph, on one line."""
+    return " ".join(doc.strip().split("\n\n")[0].split())
+
+
 def markdown_table(header, rows) -> list[str]:
     """A GitHub-flavoured Markdown table as lines: the header, the rule, then one line per row (cells
     rendered with str); the one table writer every report uses."""

@@ -10,6 +10,7 @@ import json
 import sys
 
 from cgcivl import config as C
+from cgcivl.io import cli_description
 
 LEADING = ["method", "dataset", "variant", "seed", "train_steps"]
 
@@ -38,7 +39,7 @@ def write_plan(rows: list[dict], out) -> None:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
+    parser = argparse.ArgumentParser(description=cli_description(__doc__))
     parser.add_argument("--configfile", default="config/config.yaml")
     args = parser.parse_args(argv)
     try:

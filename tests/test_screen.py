@@ -74,5 +74,5 @@ def test_the_rendered_screen_states_the_rule_and_the_outcome(tmp_path):
                  ("cgcivl", "size-d"): [30, 30, 30], ("cgcivl", "size-f"): [20]})
     cells, verdict = S.write_screen(r, c, RULE, sorted({*BASE, ("cgcivl", "r1")}), tmp_path / "screen", "t", "a", {})
     text = (tmp_path / "screen.md").read_text()
-    assert verdict == "reading" and "**reading**" in text and "+25.0 vs default" in text and "large" in text
+    assert verdict == "reading" and "**The gap is reading**" in text and "+25.0 vs default" in text and "large" in text
     assert pd.read_csv(tmp_path / "screen.csv").outcome.eq("reading").all()

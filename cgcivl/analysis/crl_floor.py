@@ -25,6 +25,8 @@ import sys
 import numpy as np
 import pandas as pd
 
+from cgcivl.io import cli_description
+
 OGBENCH_FLOOR = float(np.log(1e-6))  # ogbench ba4e99b: log(max(exp f, 1e-6))
 
 
@@ -76,7 +78,7 @@ def main(argv=None) -> int:
     from cgcivl import config as C
     from cgcivl import io
 
-    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
+    parser = argparse.ArgumentParser(description=cli_description(__doc__))
     parser.add_argument("--configfile", required=True)
     parser.add_argument("--dataset", required=True)
     parser.add_argument("--data", required=True, help="the dataset's .npz (rule dataset)")

@@ -38,6 +38,8 @@ import pandas as pd
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import shortest_path
 
+from cgcivl.io import cli_description
+
 CLASSES = ("in_trajectory", "connected", "unconnected")
 CELL_FACTORS = (2.0, 1.0, 0.5, 0.25, 0.125)  # candidate cell sizes, in median step lengths
 
@@ -307,7 +309,7 @@ def analyse_run(run_dir, truth_path=None, out=None, floor_margin: float = 5.0, t
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
+    parser = argparse.ArgumentParser(description=cli_description(__doc__))
     parser.add_argument("--run", required=True, help="a run directory (with run.json and params.msgpack)")
     parser.add_argument("--truth", help="a ground-truth file of rule pair_truth (default: computed here)")
     parser.add_argument("--cell-size", type=float, default=None,
@@ -331,7 +333,7 @@ def main(argv=None) -> int:
         return 2
     print(f"# {summary.run.iloc[0]}, cell size {summary.attrs['cell_size']:.3g}"
           + (f" (truth error {summary.attrs['truth_error']:.1%})" if summary.attrs.get("truth_error") else ""))
-    print(summary.drop(columns=["run"]).to_string(index=False, float_format=lambda x: f"{x:.3f}"))
+    print(summary.drop(columns=["run"]).to_string(index=False, float_format=lambda x: f"{x:.3f}", line_width=110))
     return 0
 
 

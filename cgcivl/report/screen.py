@@ -97,19 +97,20 @@ def outcome(cells: pd.DataFrame, rule: dict, expected: list[tuple[str, str]]) ->
 
 
 OUTCOME_WORDS = {
-    "scale": "the gap is scale: a larger batch or network lifts CGCIVL by the rule's large margin, no reading does",
-    "reading": "the gap is reading: a reading lifts CGCIVL by the rule's large margin, no scale cell does",
-    "both": "both: a reading and a scale cell each lift CGCIVL by the rule's large margin",
-    "neither": "neither: no reading and no scale cell lifts CGCIVL by the rule's large margin; only the paper's "
-               "full protocol on a GPU, or tuning the paper does not report, is left",
-    "pending": "pending: cells the rule reads have no runs yet",
+    "scale": ("The gap is scale", "a larger batch or network lifts CGCIVL by the rule's large margin, no reading does"),
+    "reading": ("The gap is reading", "a reading lifts CGCIVL by the rule's large margin, no scale cell does"),
+    "both": ("Both", "a reading and a scale cell each lift CGCIVL by the rule's large margin"),
+    "neither": ("Neither", "no reading and no scale cell lifts CGCIVL by the rule's large margin; only the paper's full "
+                "protocol on a GPU, or tuning the paper does not report, is left"),
+    "pending": ("Pending", "cells the rule reads have no result yet"),
 }
 
 
-def fmt(mean: float, std: float, col: str) -> str:
-    """A mean ± std: three decimals for shares (signs, below floor), one for the rest."""
+def fmt(mean: float, std: float, col: str, n_seeds: int) -> str:
+    """A mean ± std (the mean alone for one seed): three decimals for shares (signs, below floor), one for
+    the rest."""
     digits = 3 if "signs" in col or "floor" in col else 1
-    return f"{mean:.{digits}f}" + ("" if pd.isna(std) else f" ± {std:.{digits}f}")
+    return f"{mean:.{digits}f}" + ("" if pd.isna(std) or n_seeds < 2 else f" ± {std:.{digits}f}")
 
 
 def render_markdown(cells: pd.DataFrame, rule: dict, verdict: str, missing: list[str], title: str, about: str,
@@ -132,14 +133,16 @@ def render_markdown(cells: pd.DataFrame, rule: dict, verdict: str, missing: list
             what = (f"OGBench's {BASELINE_NAMES.get(r['method'], r['method'])}" if r["variant"] == "default"
                     and r["method"] != "cgcivl" else descriptions.get(f"{r['method']}/{r['variant']}", ""))
             body.append([r["method"], r["variant"], what, r["seeds"],
-                         f"{r['train_steps']:,}", *(fmt(r[f"{c} mean"], r[f"{c} std"], c) for c in COLUMNS),
+                         f"{r['train_steps']:,}", *(fmt(r[f"{c} mean"], r[f"{c} std"], c, r["n_seeds"]) for c in COLUMNS),
                          "" if pd.isna(r.get("effect", float("nan"))) else f"{r['effect']:+.1f} vs {r['baseline']}",
                          r.get("class") if isinstance(r.get("class"), str) else "",
                          f"{r['train_h_per_run']:.2f}", f"{r['eval_min_per_run']:.1f}", f"{r['steps_per_s']:.0f}"])
         lines += io.markdown_table(head, body) + [""]
-    lines += ["## The outcome, by the rule", "", f"**{verdict}**: {OUTCOME_WORDS[verdict]}."]
+    headline, words = OUTCOME_WORDS[verdict]
+    lines += ["## The outcome, by the rule", "", f"**{headline}**: {words}."]
     if missing:
-        lines += ["", "Cells without runs: " + ", ".join(missing) + "."]
+        lines += ["", "Cells the rule reads without a result yet (no runs, or no baseline runs on their seeds): "
+                  + ", ".join(missing) + "."]
     return "\n".join(lines) + "\n"
 
 
