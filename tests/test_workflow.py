@@ -170,8 +170,9 @@ def test_committed_value_maps_and_expert_records_stand_while_their_run_or_settin
     mapped, unmapped = C.figure_runs(cfg, "fig3")
     for cell in (mapped, unmapped):
         records.committed_rows(cell).parent.mkdir(parents=True, exist_ok=True)
+        hp = C.resolve(cfg, cell)  # rows that stand: the cell's last step, its config hash
         records.committed_rows(cell).write_text(
-            pd.DataFrame({"config_hash": [C.config_hash(C.resolve(cfg, cell))]}).to_csv(index=False))
+            pd.DataFrame({"step": [hp["train_steps"]], "config_hash": [C.config_hash(hp)]}).to_csv(index=False))
     records.committed_value_map(mapped, task).parent.mkdir(parents=True)
     records.committed_value_map(mapped, task).write_text("a committed map")
     for path in records.figs.rglob("*.*"):
