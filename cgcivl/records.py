@@ -120,7 +120,7 @@ class Records:
     def training_code(self, cell: C.Cell) -> str | None:
         """The fingerprint of the training code that made the cell's committed run (`io.made_by_code`)."""
         path = self.committed_run_json(cell)
-        return io.made_by_code(json.loads(path.read_text()), self.root.resolve()) if path.exists() else None
+        return io.made_by_code(json.loads(path.read_text())) if path.exists() else None
 
     def sidecar_stands(self, dataset: str) -> bool:
         committed = self.committed_sidecar(dataset)
@@ -206,7 +206,7 @@ def record_notes(records: Records, cells: list[C.Cell]) -> list[str]:
         return []
     notes = [f"committed record {records.committed_rows(c)} does not stand ({why}): its run is planned"
              for c in cells if (why := records.why_not_standing(c))]
-    here = io.code_fingerprint(root=records.root.resolve())
+    here = io.code_fingerprint()  # the training code this process imports: what would train a run now
     made_by = [records.training_code(c) for c in cells if records.stands(c)]
     other = [fp for fp in made_by if fp != here]
     if other:

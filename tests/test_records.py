@@ -196,7 +196,7 @@ def test_a_record_cut_short_or_unreadable_does_not_stand_and_is_named_with_its_r
     rows.write_text(full)
     assert records.stands(cell) and record_notes(records, [cell]) == [
         "1 of the 1 runs read from committed records were trained by other training code than this checkout's "
-        f"({io.code_fingerprint(root=tmp_path)}; {io.TRAINING_CODE_WORDS}), 1 of them by code their records do not "
+        f"({io.code_fingerprint()}; {io.TRAINING_CODE_WORDS}), 1 of them by code their records do not "
         "identify: they stand by their hyperparameters; provenance.json lists them"]  # its commit "abc" is unknown
 
 
