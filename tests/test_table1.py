@@ -262,7 +262,7 @@ def test_results_cli_reads_a_results_folder_with_each_runs_own_final_evals(tmp_p
 
 
 def test_results_cli_reads_the_committed_run_rows_as_table1_does(tmp_path):
-    # README's first command: the committed default runs' finals, with no training and no results/.
+    # README's quick start: the committed default runs' finals, with no training and no results/.
     from cgcivl.results import main
 
     out = tmp_path / "finals.csv"

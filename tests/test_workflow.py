@@ -353,8 +353,8 @@ def test_expert_gate_decides_whether_an_ant_maze_is_collected(workdir):
 
 
 def recovery_commands() -> list[list[str]]:
-    """README's "If a run was killed" commands, as written."""
-    section = (REPO / "README.md").read_text().split("## If a run was killed", 1)[1].split("\n## ", 1)[0]
+    """workflow/README.md's "If a run was killed" commands, as written."""
+    section = (REPO / "workflow" / "README.md").read_text().split("## If a run was killed", 1)[1].split("\n## ", 1)[0]
     block = re.search(r"```bash\n(.*?)```", section, re.S).group(1)
     return [shlex.split(line) for line in block.splitlines() if line.strip()]
 
@@ -377,8 +377,8 @@ def _kill_when(cmd, cwd, ready, env, what, timeout=900):
 
 def test_hard_kills_then_readme_recovery_give_an_uninterrupted_runs_files(workdir, tmp_path):
     """Kill -9 of the whole Snakemake process group while the dataset is written, mid-training, while the
-    run's Parquet is written and while Table 1 is written; after each, README's two recovery commands as
-    written (the config swapped for this test's). The files equal an uninterrupted run's, byte for byte
+    run's Parquet is written and while Table 1 is written; after each, workflow/README.md's two recovery
+    commands as written (the config swapped for this test's). The files equal an uninterrupted run's, byte for byte
     (timings aside), and no partial file is ever under a result's name."""
     from cgcivl import io
 
