@@ -522,4 +522,5 @@ def test_rendering_the_committed_records_leaves_a_fresh_clone_clean(tmp_path):
     assert re.search(r"^table1\s+1$", proc.stdout + proc.stderr, re.M), "the render ran no table1 job"
     assert "train" not in re.findall(r"^(\w+)\s+\d+$", proc.stdout + proc.stderr, re.M)  # records only
     status = subprocess.run(["git", "-C", str(clone), "status", "--porcelain"], capture_output=True, text=True).stdout
-    assert status == "", f"the render changed tracked files:\n{status}"
+    assert status == "", (f"the render changed tracked files (after a change to the code, re-render the committed "
+                          f"outputs and commit them: paper_figs/README.md, 'Re-rendering'):\n{status}")
