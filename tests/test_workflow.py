@@ -512,7 +512,8 @@ RENDER_RULES = ("table1", "curves", "section3_report", "reproduction", "provenan
 def test_rendering_the_committed_records_leaves_a_fresh_clone_clean(tmp_path):
     """README's promise for the committed results: rendered again from their records in a fresh clone, every
     output comes out byte for byte as committed (no clock, no machine, a clean commit in its provenance), so
-    `git status` stays clean. On the long scale's records (its whole `all`, every render rule forced)."""
+    `git status` stays clean, and Snakemake's report of them builds without a warning (and is not tracked). On
+    the long scale's records (its whole `all`, every render rule forced)."""
     clone = tmp_path / "clone"
     subprocess.run(["git", "clone", "-q", "--no-hardlinks", str(REPO), str(clone)], check=True)
     env = {**os.environ, "PYTHONPATH": str(clone)}  # the clone's own package, as its checkout holds it
@@ -521,6 +522,10 @@ def test_rendering_the_committed_records_leaves_a_fresh_clone_clean(tmp_path):
     assert proc.returncode == 0, proc.stderr[-3000:]
     assert re.search(r"^table1\s+1$", proc.stdout + proc.stderr, re.M), "the render ran no table1 job"
     assert "train" not in re.findall(r"^(\w+)\s+\d+$", proc.stdout + proc.stderr, re.M)  # records only
+    report = subprocess.run([*SNAKEMAKE, "--report", "paper_figs/long/report.html", "--configfile", "config/long.yaml"],
+                            cwd=clone, env=env, capture_output=True, text=True, timeout=600)
+    assert report.returncode == 0 and (clone / "paper_figs" / "long" / "report.html").exists(), report.stderr[-3000:]
+    assert not re.search(r"missing metadata|warning", report.stdout + report.stderr, re.I), report.stderr[-3000:]
     status = subprocess.run(["git", "-C", str(clone), "status", "--porcelain"], capture_output=True, text=True).stdout
     assert status == "", (f"the render changed tracked files (after a change to the code, re-render the committed "
                           f"outputs and commit them: paper_figs/README.md, 'Re-rendering'):\n{status}")
