@@ -22,8 +22,8 @@ pytestmark = pytest.mark.usefixtures("shared_compile_cache")  # the same cell tr
 
 
 def long_hp():
-    # The task's own episode limit (not the smoke cap): evaluation takes long enough that a kill lands
-    # while the run is still going, however fast the machine trains.
+    # Two evaluations and eight checkpoints, with the task's own episode limit (not the smoke cap): the
+    # resumed run must redo evaluation as well as training to match the uninterrupted one.
     hp = {**tiny_hp(), "train_steps": 400, "eval_interval": 200}
     hp.pop("eval_max_episode_steps", None)
     return hp
@@ -48,16 +48,29 @@ def _wait_for(path, proc, timeout=300):
 def test_kill_9_during_training_then_resume_equals_uninterrupted(tiny_pointmaze, tmp_path):
     full, killed = tmp_path / "full", tmp_path / "killed"
     T.train_cell(CELL, long_hp(), tiny_pointmaze[0], full, show_progress=False, checkpoint_interval=50)
+    # The child trains past its first checkpoint (step 50) and stops just before saving the second (step
+    # 100), touching a file to say so: the kill lands there on any machine, and the 50 steps after the
+    # checkpoint are lost and redone.
+    parked = tmp_path / "parked"
     proc = _spawn(f"""
+        import pathlib, time
+        import sys; sys.path.insert(0, 'tests')
         from cgcivl import train as T
         from test_faults import long_hp
         from test_train import CELL
+        save, saves = T.save_checkpoint, []
+        def park_before_the_second(*args, **kw):
+            saves.append(1)
+            if len(saves) == 2:
+                pathlib.Path({str(parked)!r}).touch()
+                time.sleep(3600)
+            return save(*args, **kw)
+        T.save_checkpoint = park_before_the_second
         T.train_cell(CELL, long_hp(), {str(tiny_pointmaze[0])!r}, {str(killed)!r}, show_progress=False,
                      checkpoint_interval=50)
-    """.replace("from test_faults", "import sys; sys.path.insert(0, 'tests')\n        from test_faults"))
-    _wait_for(killed / T.CHECKPOINT, proc)
-    time.sleep(0.5)  # let it train past the checkpoint: the work after it is lost and redone
-    assert proc.poll() is None, "the run ended before it could be killed: the test needs a longer run"
+    """)
+    _wait_for(parked, proc)
+    assert (killed / T.CHECKPOINT).exists()
     proc.send_signal(signal.SIGKILL)
     proc.wait()
     assert not (killed / "eval.parquet").exists() and not (killed / "run.json").exists()
