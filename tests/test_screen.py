@@ -76,3 +76,71 @@ def test_the_rendered_screen_states_the_rule_and_the_outcome(tmp_path):
     text = (tmp_path / "screen.md").read_text()
     assert verdict == "reading" and "**The gap is reading**" in text and "+25.0 vs default" in text and "large" in text
     assert pd.read_csv(tmp_path / "screen.csv").outcome.eq("reading").all()
+
+
+CONFIRM = {"baseline": "default", "readings": ["r2"], "method": "cgcivl", "need": 4}
+
+
+def confirm(per_row: dict) -> tuple[pd.DataFrame, dict]:
+    """The confirmation's table and verdicts from {dataset: (reading's successes, A's successes)}."""
+    rows, costs = [], []
+    for dataset, (reading, base) in per_row.items():
+        r, c = runs({("cgcivl", "r2"): reading, ("cgcivl", "default"): base})
+        rows.append(r.assign(dataset=dataset)), costs.append(c.assign(dataset=dataset))
+    cells = S.cell_table(pd.concat(rows), pd.concat(costs), {"method": "cgcivl", "readings": [], "scale": []})
+    table = S.confirmation_table(cells, CONFIRM, [f"row{i}" for i in range(5)])
+    return table, S.confirmation_verdicts(table, CONFIRM["need"])
+
+
+ABOVE = ([50, 60, 70], [30, 30, 30])  # +30 against the larger std, 8.16: above by more
+
+
+def test_a_reading_reproduces_on_four_rows_above_by_more_than_the_larger_std():
+    # row3: +8 with stds 0 (the reading's) and 8.16 (A's): the larger decides, so it does not pass
+    table, verdicts = confirm({"row0": ABOVE, "row1": ABOVE, "row2": ABOVE, "row3": ([38, 38, 38], [20, 30, 40]),
+                               "row4": ABOVE})
+    assert list(table.above) == [True, True, True, False, True]
+    assert table.margin.iloc[3] == pytest.approx(8.16497, rel=1e-5)
+    assert verdicts == {"r2": "reproduces"}
+
+
+def test_a_difference_no_larger_than_the_margin_does_not_pass_and_three_rows_do_not_reproduce():
+    table, verdicts = confirm({"row0": ABOVE, "row1": ABOVE, "row2": ABOVE,
+                               "row3": ([30, 30, 30], [30, 30, 30]),  # +0 with margin 0: not above
+                               "row4": ([30, 30, 30], [40, 40, 40])})  # worse
+    assert list(table.above) == [True, True, True, False, False]
+    assert verdicts == {"r2": "does not reproduce"}
+
+
+def test_a_confirmation_is_pending_while_rows_that_could_decide_it_have_no_runs():
+    table, verdicts = confirm({"row0": ABOVE, "row1": ABOVE, "row2": ABOVE})
+    assert table.above.isna().sum() == 2 and verdicts == {"r2": "pending"}
+    _, verdicts = confirm({"row0": ([30] * 3, [30] * 3), "row1": ([30] * 3, [30] * 3)})
+    assert verdicts == {"r2": "does not reproduce"}  # two rows fail: four of five can no longer pass
+
+
+def test_a_confirmation_refuses_a_reading_that_was_not_large_on_the_screen(tmp_path):
+    screen = tmp_path / "screen.csv"
+    pd.DataFrame([{"method": "cgcivl", "variant": "r2", "class": "large"},
+                  {"method": "cgcivl", "variant": "r1", "class": "small"}]).to_csv(screen, index=False)
+    assert S.screen_class(screen, "r2", CONFIRM) == "large"
+    with pytest.raises(ValueError, match="'r1' is 'small' on the screen .*not 'large'"):
+        S.screen_class(screen, "r1", CONFIRM)
+    with pytest.raises(ValueError, match="'r9' is not a cell of the screen"):
+        S.screen_class(screen, "r9", CONFIRM)
+
+
+def test_the_confirmation_renders_every_row_and_the_verdict(tmp_path):
+    r, c = [], []
+    for i in range(4):
+        rows, costs = runs({("cgcivl", "r2"): ABOVE[0], ("cgcivl", "default"): ABOVE[1]})
+        r.append(rows.assign(dataset=f"row{i}")), c.append(costs.assign(dataset=f"row{i}"))
+    screen = tmp_path / "screen.csv"
+    pd.DataFrame([{"method": "cgcivl", "variant": "r2", "class": "large"}]).to_csv(screen, index=False)
+    verdicts = S.write_confirmation(pd.concat(r), pd.concat(c), CONFIRM, [f"row{i}" for i in range(5)], screen,
+                                    tmp_path / "confirmation", "T", "about", {"r2": "R2"})
+    assert verdicts == {"r2": "reproduces"}
+    md = (tmp_path / "confirmation.md").read_text()
+    assert "| row4 | no runs yet |" in md and "| row0 | 6 7 8 | 60.0 ± 8.2 | 30.0 ± 0.0 | +30.0 | 8.2 | yes |" in md
+    assert "**r2 reproduces**: above by more than the margin on 4 of 5 rows (the rule needs 4)." in md
+    assert set(pd.read_csv(tmp_path / "confirmation.csv").verdict) == {"reproduces"}

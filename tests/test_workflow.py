@@ -104,6 +104,23 @@ def test_the_scale_or_reading_screen_plans_its_cells_and_reads_them_by_its_rule(
     assert "runs/hiql/pointmaze-large-stitch-v0/size-f/" not in out  # and not HIQL's (over 10 h a run)
 
 
+def test_a_confirmation_overlay_plans_the_reading_and_its_baseline_on_five_held_out_rows(workdir, tmp_path):
+    """An overlay on the screen's config (its named variants, steps and evaluation) puts the reading and the
+    baseline on five held-out rows: 30 runs, each analysed, one confirmation."""
+    overlay = tmp_path / "confirm.yaml"
+    overlay.write_text(yaml.safe_dump({
+        "name": "confirm_test", "methods": ["cgcivl"], "variants": ["default", "r2-tight"], "screen": None,
+        "datasets": ["pointmaze-medium-navigate-v0", "pointmaze-large-navigate-v0", "pointmaze-giant-navigate-v0",
+                     "pointmaze-medium-stitch-v0", "pointmaze-giant-stitch-v0"],
+        "confirmation": {"screen": str(tmp_path / "screen.csv"), "baseline": "default", "readings": ["r2-tight"],
+                         "method": "cgcivl", "need": 4}}))
+    (tmp_path / "screen.csv").write_text("method,variant,class\ncgcivl,r2-tight,large\n")
+    jobs = dry_run_jobs(workdir, "confirmation", "--configfile", "config/scale_or_reading.yaml", str(overlay))
+    assert {k: jobs.get(k) for k in ("train", "value_analysis", "pair_truth", "confirmation")} == {
+        "train": 30, "value_analysis": 30, "pair_truth": 5, "confirmation": 1}
+    assert "runs/cgcivl/pointmaze-giant-stitch-v0/r2-tight/seed8/" in jobs["_out"]
+
+
 def dry_run_jobs(root, *args) -> dict[str, int]:
     """The job counts of a dry run."""
     out = snakemake(root, "-n", "--cores", "2", *args).stdout

@@ -10,6 +10,14 @@ An effect of at least `large` points is large, one under `none` in absolute valu
 is small (a gain) or worse (a loss). The outcome, from `method`'s cells: the gap is scale if a scale cell is
 large and no reading is, reading if a reading is large and no scale cell is, both or neither otherwise; while
 a cell the rule reads has no run it is pending. Success decides nothing else.
+
+    confirmation.csv  one row per (reading, dataset) of a confirmation: the reading's and the baseline's means
+                      and spreads, the margin to pass, whether the reading passes it
+    confirmation.md   the same, then each reading's verdict
+
+A confirmation (config `confirmation`) runs the readings that were large on the screen on held-out rows
+beside the same baseline; a reading reproduces if on at least `need` of the rows its mean is above the
+baseline's by more than the larger of the two cells' seed standard deviations (ddof 0).
 """
 from __future__ import annotations
 
@@ -171,3 +179,96 @@ def write_screen(runs: pd.DataFrame, costs: pd.DataFrame, rule: dict, expected: 
     with io.atomic_path(out_prefix.with_suffix(".md")) as tmp:
         Path(tmp).write_text(render_markdown(cells, rule, verdict, missing, title, about, descriptions))
     return cells, verdict
+
+
+VERDICTS = ("reproduces", "does not reproduce", "pending")
+
+
+def screen_class(screen_csv, reading: str, rule: dict) -> str:
+    """The reading's class on the screen it comes from (screen.csv): a confirmation runs only large ones."""
+    cells = pd.read_csv(screen_csv)
+    row = cells[(cells.method == rule["method"]) & (cells.variant == reading)]
+    if row.empty:
+        raise ValueError(f"confirmation: reading {reading!r} is not a cell of the screen {screen_csv} "
+                         f"(its {rule['method']} cells: {sorted(cells[cells.method == rule['method']].variant)})")
+    cls = row["class"].iloc[0]
+    if cls != "large":
+        raise ValueError(f"confirmation: reading {reading!r} is {cls!r} on the screen {screen_csv}, not 'large': "
+                         f"the rule confirms only the readings that were large there")
+    return cls
+
+
+def confirmation_table(cells: pd.DataFrame, rule: dict, datasets: list[str]) -> pd.DataFrame:
+    """One row per (reading, dataset of `datasets`) from `cell_table` rows of `rule["method"]`: the reading's
+    and the baseline's mean and std of success over the same seeds, the margin (the larger std), the
+    difference and whether it passes (NaN/None while a cell has no runs or they do not share seeds)."""
+    mine = cells[cells.method == rule["method"]].set_index(["dataset", "variant"])
+    rows = []
+    for reading in rule["readings"]:
+        for dataset in datasets:
+            row = {"reading": reading, "dataset": dataset, "baseline": rule["baseline"]}
+            have = {(dataset, reading), (dataset, rule["baseline"])} <= set(mine.index)
+            if have and mine.loc[(dataset, reading), "seeds"] == mine.loc[(dataset, rule["baseline"]), "seeds"]:
+                r, a = mine.loc[(dataset, reading)], mine.loc[(dataset, rule["baseline"])]
+                margin = max(r["success std"], a["success std"])
+                diff = r["success mean"] - a["success mean"]
+                row.update({"seeds": r["seeds"], "n_seeds": r["n_seeds"], "reading_mean": r["success mean"], "reading_std": r["success std"],
+                            "baseline_mean": a["success mean"], "baseline_std": a["success std"], "margin": margin,
+                            "difference": diff, "above": bool(diff > margin)})
+            else:
+                row.update({"seeds": "", "above": None})
+            rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def confirmation_verdicts(table: pd.DataFrame, need: int) -> dict[str, str]:
+    """Per reading: 'reproduces' once `need` rows pass, 'does not reproduce' once too few rows are left to
+    reach `need`, else 'pending'."""
+    verdicts = {}
+    for reading, g in table.groupby("reading", sort=False):
+        passed = int((g.above == True).sum())  # noqa: E712 (None while pending)
+        open_rows = int(g.above.isna().sum())
+        verdicts[reading] = ("reproduces" if passed >= need else "does not reproduce" if passed + open_rows < need
+                             else "pending")
+    return verdicts
+
+
+def render_confirmation(table: pd.DataFrame, verdicts: dict[str, str], rule: dict, screen_classes: dict[str, str],
+                        title: str, about: str, descriptions: dict[str, str]) -> str:
+    n = table.dataset.nunique()
+    lines = [f"# {title}", "", about, "",
+             f"Each reading that was large on the screen, beside `{rule['baseline']}` on the same seeds and steps, "
+             f"on {n} rows the screen did not use. Success: mean ± std over the seeds (ddof 0) of each run's "
+             f"success (%, the mean of its last two evaluations). The rule, declared before the screen's first run: "
+             f"the reading reproduces if on at least {rule['need']} of the {n} rows its mean is above "
+             f"`{rule['baseline']}`'s by more than the larger of the two cells' standard deviations.", ""]
+    head = ["dataset", "seeds", "reading", rule["baseline"], "difference", "margin (larger std)", "above by more"]
+    for reading, g in table.groupby("reading", sort=False):
+        lines += [f"## {reading}: {descriptions.get(reading, '')} (on the screen: {screen_classes[reading]})", ""]
+        body = [[r.dataset, r.seeds or "no runs yet",
+                 *(("", "", "", "", "pending") if r.above is None or pd.isna(r.above) else
+                   (fmt(r.reading_mean, r.reading_std, "success", r.n_seeds),
+                    fmt(r.baseline_mean, r.baseline_std, "success", r.n_seeds),
+                    f"{r.difference:+.1f}", f"{r.margin:.1f}", "yes" if r.above else "no"))]
+                for r in g.itertuples()]
+        passed = int((g.above == True).sum())  # noqa: E712
+        lines += io.markdown_table(head, body) + ["", f"**{reading} {verdicts[reading]}**: above by more than the "
+                                                     f"margin on {passed} of {len(g)} rows (the rule needs "
+                                                     f"{rule['need']}).", ""]
+    return "\n".join(lines)
+
+
+def write_confirmation(runs: pd.DataFrame, costs: pd.DataFrame, rule: dict, datasets: list[str], screen_csv,
+                       out_prefix, title: str, about: str, descriptions: dict[str, str]) -> dict[str, str]:
+    """`<out_prefix>.csv` and `.md` of a confirmation (config `confirmation`), each written atomically; the
+    readings' verdicts. Refuses a reading that was not large on `screen_csv`."""
+    classes = {reading: screen_class(screen_csv, reading, rule) for reading in rule["readings"]}
+    cells = cell_table(runs, costs, {"method": rule["method"], "readings": [], "scale": []})  # means, no effects
+    table = confirmation_table(cells, rule, datasets)
+    verdicts = confirmation_verdicts(table, rule["need"])
+    out_prefix = Path(out_prefix)
+    with io.atomic_path(out_prefix.with_suffix(".csv")) as tmp:
+        table.assign(verdict=table.reading.map(verdicts)).to_csv(tmp, index=False, float_format="%.5g")
+    with io.atomic_path(out_prefix.with_suffix(".md")) as tmp:
+        Path(tmp).write_text(render_confirmation(table, verdicts, rule, classes, title, about, descriptions))
+    return verdicts

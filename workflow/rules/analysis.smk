@@ -182,3 +182,31 @@ rule screen:
         gpu=0,
     script:
         "../scripts/screen.py"
+
+
+rule confirmation:
+    # A declared confirmation (config `confirmation`; cgcivl.report.screen): each reading that was large on
+    # the screen beside the same baseline on held-out rows, and whether it reproduces by the declared rule.
+    input:
+        analyses=analysis_of(CELLS),
+        runs=rows_of(CELLS),
+        run_jsons=run_json_of(CELLS),
+        screen=config.get("confirmation", {}).get("screen", []),
+    output:
+        csv=f"{FIGS}/confirmation.csv",
+        md=f"{FIGS}/confirmation.md",
+    params:
+        rule=config.get("confirmation"),
+        datasets=config["datasets"],
+        final_evals=config["eval"]["final_evals"],
+        title=f"Scale or reading: the confirmation ({NAME})",
+        about=C.describe(config, CELLS),
+        descriptions={c.variant: C.describe_variant(c.variant, config) for c in CELLS},
+        policy_values={f"{c.method}/{c.variant}": policy_value(c.method, C.resolve(config, c)) for c in CELLS},
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
+        gpu=0,
+    script:
+        "../scripts/confirmation.py"

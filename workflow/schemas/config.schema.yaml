@@ -380,8 +380,9 @@ properties:
     description: >
       the rule of a declared screen (rule screen, cgcivl.report.screen): a reading's effect is its mean success
       minus the baseline variant's, a scale cell's minus scale_baseline's of the same method and seeds; an
-      effect of at least `large` points is large, under `none` no effect
-    type: object
+      effect of at least `large` points is large, under `none` no effect; null in an overlay that reads no
+      screen (a confirmation reads the screen's cells from its screen.csv)
+    type: [object, "null"]
     additionalProperties: false
     required: [baseline, readings, scale_baseline, scale, method, large, none]
     properties:
@@ -392,6 +393,20 @@ properties:
       method: {enum: [gcbc, gcivl, gciql, qrl, crl, hiql, cgcivl]}
       large: {type: number, exclusiveMinimum: 0}
       none: {type: number, exclusiveMinimum: 0}
+  confirmation:
+    description: >
+      a declared confirmation (rule confirmation, cgcivl.report.screen): each of `readings`, large for `method`
+      on the screen whose cells are `screen` (its screen.csv), reproduces if on at least `need` of the config's
+      datasets its mean success is above `baseline`'s by more than the larger of the two cells' seed stds
+    type: object
+    additionalProperties: false
+    required: [screen, baseline, readings, method, need]
+    properties:
+      screen: {type: string}
+      baseline: {type: string}
+      readings: {type: array, minItems: 1, items: {type: string}}
+      method: {enum: [gcbc, gcivl, gciql, qrl, crl, hiql, cgcivl]}
+      need: {type: integer, minimum: 1}
   selection:
     description: >
       the criterion of rule selection (cgcivl.analysis.selection): candidates pass when at most
