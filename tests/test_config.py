@@ -279,6 +279,28 @@ def test_the_screens_rule_names_the_configs_own_variants():
     assert "screen: none=10 above large=5" in rejected(cfg)
 
 
+
+def test_a_confirmation_overlay_needs_the_screens_rule_held_out_rows_and_its_readings():
+    from snakemake.utils import update_config
+
+    def confirmation(**block):
+        cfg = yaml.safe_load((REPO / "config" / "scale_or_reading.yaml").read_text())
+        update_config(cfg, {"name": "c", "methods": ["cgcivl"], "variants": ["default", "r2-tight"],
+                            "datasets": ["pointmaze-medium-navigate-v0", "pointmaze-giant-stitch-v0"],
+                            "confirmation": {"screen_records": "paper_figs/scale_or_reading", "need": 2,
+                                             "screen_dataset": "pointmaze-large-stitch-v0", "readings": ["r2-tight"],
+                                             **block}})
+        return cfg
+    C.check_semantics(C.validate_schema(confirmation()))  # the screen's other variants need not run here
+    assert "confirmation: variants ['r1-expectile'] not in the config's variants" in rejected(
+        confirmation(readings=["r2-tight", "r1-expectile"]))
+    assert "the screen's dataset 'pointmaze-giant-stitch-v0' is among the rows" in rejected(
+        confirmation(screen_dataset="pointmaze-giant-stitch-v0"))
+    assert "confirmation.need: 3 above the 2 rows" in rejected(confirmation(need=3))
+    without_screen = confirmation()
+    del without_screen["screen"]
+    assert "confirmation: no `screen` block" in rejected(without_screen)
+
 def test_figure_sweep_values_are_checked():
     cfg = smoke()
     cfg["figures"]["fig4"]["alphas"] = [0.5, 1.5]

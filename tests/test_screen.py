@@ -78,7 +78,7 @@ def test_the_rendered_screen_states_the_rule_and_the_outcome(tmp_path):
     assert pd.read_csv(tmp_path / "screen.csv").outcome.eq("reading").all()
 
 
-CONFIRM = {"baseline": "default", "readings": ["r2"], "method": "cgcivl", "need": 4}
+CONFIRM = {"readings": ["r2"], "need": 4}  # with the screen's rule: baseline default, method cgcivl
 
 
 def confirm(per_row: dict) -> tuple[pd.DataFrame, dict]:
@@ -88,7 +88,7 @@ def confirm(per_row: dict) -> tuple[pd.DataFrame, dict]:
         r, c = runs({("cgcivl", "r2"): reading, ("cgcivl", "default"): base})
         rows.append(r.assign(dataset=dataset)), costs.append(c.assign(dataset=dataset))
     cells = S.cell_table(pd.concat(rows), pd.concat(costs), {"method": "cgcivl", "readings": [], "scale": []})
-    table = S.confirmation_table(cells, CONFIRM, [f"row{i}" for i in range(5)])
+    table = S.confirmation_table(cells, {**RULE, **CONFIRM}, [f"row{i}" for i in range(5)])
     return table, S.confirmation_verdicts(table, CONFIRM["need"])
 
 
@@ -119,15 +119,27 @@ def test_a_confirmation_is_pending_while_rows_that_could_decide_it_have_no_runs(
     assert verdicts == {"r2": "does not reproduce"}  # two rows fail: four of five can no longer pass
 
 
-def test_a_confirmation_refuses_a_reading_that_was_not_large_on_the_screen(tmp_path):
-    screen = tmp_path / "screen.csv"
-    pd.DataFrame([{"method": "cgcivl", "variant": "r2", "class": "large"},
-                  {"method": "cgcivl", "variant": "r1", "class": "small"}]).to_csv(screen, index=False)
-    assert S.screen_class(screen, "r2", CONFIRM) == "large"
-    with pytest.raises(ValueError, match="'r1' is 'small' on the screen .*not 'large'"):
-        S.screen_class(screen, "r1", CONFIRM)
-    with pytest.raises(ValueError, match="'r9' is not a cell of the screen"):
-        S.screen_class(screen, "r9", CONFIRM)
+def screen_rows(successes: dict) -> pd.DataFrame:
+    """The screen's final successes per run (as `load_finals` gives them) from {variant: [per seed 6, 7, 8]}."""
+    return runs({("cgcivl", v): values for v, values in successes.items()})[0][["method", "dataset", "variant", "seed",
+                                                                                "success"]]
+
+
+def test_a_confirmation_refuses_a_reading_that_was_not_large_on_the_screen():
+    rule = {**RULE, **CONFIRM, "readings": ["r2", "r1"]}
+    screen = screen_rows({"default": [3, 18, 24], "r2": [60, 34, 20], "r1": [20, 30, 40]})
+    with pytest.raises(ValueError, match=r"'r1' is 'small' on the screen \(effect \+15.0 against 'default', "
+                                         r"seeds \[6, 7, 8\]\), not 'large'"):
+        S.screen_classes(screen, rule)
+    assert S.screen_classes(screen, {**rule, "readings": ["r2"]}) == {"r2": "+23.0, large"}  # 38 - 15
+
+
+def test_a_confirmation_reads_the_screens_records_of_its_baseline_and_readings():
+    cfg = {"seeds": [6, 7], "screen": {"method": "cgcivl", "baseline": "default"},
+           "confirmation": {"screen_records": "paper_figs/s", "screen_dataset": "d", "readings": ["r2"]}}
+    assert S.screen_record_paths(cfg) == [f"paper_figs/s/runs/cgcivl/d/{v}/seed{k}.csv"
+                                          for v in ("default", "r2") for k in (6, 7)]
+    assert S.screen_record_paths({"seeds": [6]}) == []
 
 
 def test_the_confirmation_renders_every_row_and_the_verdict(tmp_path):
@@ -135,12 +147,11 @@ def test_the_confirmation_renders_every_row_and_the_verdict(tmp_path):
     for i in range(4):
         rows, costs = runs({("cgcivl", "r2"): ABOVE[0], ("cgcivl", "default"): ABOVE[1]})
         r.append(rows.assign(dataset=f"row{i}")), c.append(costs.assign(dataset=f"row{i}"))
-    screen = tmp_path / "screen.csv"
-    pd.DataFrame([{"method": "cgcivl", "variant": "r2", "class": "large"}]).to_csv(screen, index=False)
-    verdicts = S.write_confirmation(pd.concat(r), pd.concat(c), CONFIRM, [f"row{i}" for i in range(5)], screen,
-                                    tmp_path / "confirmation", "T", "about", {"r2": "R2"})
+    screen = screen_rows({"default": [30, 30, 30], "r2": [60, 60, 60]})
+    verdicts = S.write_confirmation(pd.concat(r), pd.concat(c), {**RULE, **CONFIRM}, [f"row{i}" for i in range(5)],
+                                    screen, tmp_path / "confirmation", "T", "about", {"r2": "R2"})
     assert verdicts == {"r2": "reproduces"}
     md = (tmp_path / "confirmation.md").read_text()
-    assert "| row4 | no runs yet |" in md and "| row0 | 6 7 8 | 60.0 ± 8.2 | 30.0 ± 0.0 | +30.0 | 8.2 | yes |" in md
+    assert "## r2: R2 (on the screen: +30.0, large)" in md and "| row4 | no runs yet |" in md and "| row0 | 6 7 8 | 60.0 ± 8.2 | 30.0 ± 0.0 | +30.0 | 8.2 | yes |" in md
     assert "**r2 reproduces**: above by more than the margin on 4 of 5 rows (the rule needs 4)." in md
     assert set(pd.read_csv(tmp_path / "confirmation.csv").verdict) == {"reproduces"}

@@ -17,7 +17,8 @@ from conftest import REPO
 
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 # What the workflow reads from a clone (the default config's report.previous included).
-TRACKED = ["Snakefile", "config", "workflow", "paper_figs/default/before-fix"]
+TRACKED = ["Snakefile", "config", "workflow", "paper_figs/default/before-fix",
+           "paper_figs/scale_or_reading/runs"]  # the screen records a confirmation reads
 
 
 def copy_tracked(root: Path) -> Path:
@@ -109,16 +110,28 @@ def test_a_confirmation_overlay_plans_the_reading_and_its_baseline_on_five_held_
     baseline on five held-out rows: 30 runs, each analysed, one confirmation."""
     overlay = tmp_path / "confirm.yaml"
     overlay.write_text(yaml.safe_dump({
-        "name": "confirm_test", "methods": ["cgcivl"], "variants": ["default", "r2-tight"], "screen": None,
+        "name": "confirm_test", "methods": ["cgcivl"], "variants": ["default", "r2-tight"],
         "datasets": ["pointmaze-medium-navigate-v0", "pointmaze-large-navigate-v0", "pointmaze-giant-navigate-v0",
                      "pointmaze-medium-stitch-v0", "pointmaze-giant-stitch-v0"],
-        "confirmation": {"screen": str(tmp_path / "screen.csv"), "baseline": "default", "readings": ["r2-tight"],
-                         "method": "cgcivl", "need": 4}}))
-    (tmp_path / "screen.csv").write_text("method,variant,class\ncgcivl,r2-tight,large\n")
+        "confirmation": {"screen_records": str(tmp_path / "screen"), "screen_dataset": "pointmaze-large-stitch-v0",
+                         "readings": ["r2-tight"], "need": 4}}))
+    for variant in ("default", "r2-tight"):  # the screen's committed records (read when the rule runs, not here)
+        for seed in (6, 7, 8):
+            record = tmp_path / "screen" / "runs" / "cgcivl" / "pointmaze-large-stitch-v0" / variant / f"seed{seed}.csv"
+            record.parent.mkdir(parents=True, exist_ok=True)
+            record.touch()
     jobs = dry_run_jobs(workdir, "confirmation", "--configfile", "config/scale_or_reading.yaml", str(overlay))
     assert {k: jobs.get(k) for k in ("train", "value_analysis", "pair_truth", "confirmation")} == {
         "train": 30, "value_analysis": 30, "pair_truth": 5, "confirmation": 1}
     assert "runs/cgcivl/pointmaze-giant-stitch-v0/r2-tight/seed8/" in jobs["_out"]
+    assert "screen/runs/cgcivl/pointmaze-large-stitch-v0/r2-tight/seed8.csv" in jobs["_out"]
+    held_in = yaml.safe_load(overlay.read_text())
+    held_in["datasets"].append("pointmaze-large-stitch-v0")
+    overlay.write_text(yaml.safe_dump(held_in))
+    refused = snakemake(workdir, "-n", "confirmation", "--configfile", "config/scale_or_reading.yaml", str(overlay),
+                        check=False)
+    assert refused.returncode != 0 and "the screen's dataset 'pointmaze-large-stitch-v0' is among the rows" in (
+        refused.stdout + refused.stderr)
 
 
 def dry_run_jobs(root, *args) -> dict[str, int]:

@@ -112,7 +112,20 @@ def check_semantics(cfg: dict) -> None:
                                   f"hyperparameters of {method}; allowed: {sorted(defaults[method])}")
         if unknown := sorted(set(spec.get("seeds") or []) - set(cfg["seeds"])):
             raise ConfigError(f"named_variants.{name}.seeds: {unknown} not in the config's seeds {cfg['seeds']}")
-    if screen := cfg.get("screen"):
+    confirmation = cfg.get("confirmation")
+    if confirmation and not cfg.get("screen"):
+        raise ConfigError("confirmation: no `screen` block; allowed: an overlay on the config of the screen it "
+                          "confirms, whose rule it is read by")
+    if confirmation:
+        named = [cfg["screen"]["baseline"], *confirmation["readings"]]
+        if unknown := [v for v in named if v not in cfg["variants"]]:
+            raise ConfigError(f"confirmation: variants {unknown} not in the config's variants {cfg['variants']}")
+        if confirmation["screen_dataset"] in cfg["datasets"]:
+            raise ConfigError(f"confirmation: the screen's dataset {confirmation['screen_dataset']!r} is among the "
+                              f"rows that confirm it; allowed: rows the screen did not use")
+        if confirmation["need"] > len(cfg["datasets"]):
+            raise ConfigError(f"confirmation.need: {confirmation['need']} above the {len(cfg['datasets'])} rows")
+    if (screen := cfg.get("screen")) and not confirmation:
         named = [screen["baseline"], screen["scale_baseline"], *screen["readings"], *screen["scale"]]
         if unknown := [v for v in named if v not in cfg["variants"]]:
             raise ConfigError(f"screen: variants {unknown} not in the config's variants {cfg['variants']}")

@@ -15,9 +15,10 @@ a cell the rule reads has no run it is pending. Success decides nothing else.
                       and spreads, the margin to pass, whether the reading passes it
     confirmation.md   the same, then each reading's verdict
 
-A confirmation (config `confirmation`) runs the readings that were large on the screen on held-out rows
-beside the same baseline; a reading reproduces if on at least `need` of the rows its mean is above the
-baseline's by more than the larger of the two cells' seed standard deviations (ddof 0).
+A confirmation (config `confirmation`, an overlay on the screen's config whose `screen` rule it inherits)
+runs the readings that were large on the screen on held-out rows beside the same baseline; a reading
+reproduces if on at least `need` of the rows its mean is above the baseline's by more than the larger of the
+two cells' seed standard deviations (ddof 0).
 """
 from __future__ import annotations
 
@@ -184,18 +185,32 @@ def write_screen(runs: pd.DataFrame, costs: pd.DataFrame, rule: dict, expected: 
 VERDICTS = ("reproduces", "does not reproduce", "pending")
 
 
-def screen_class(screen_csv, reading: str, rule: dict) -> str:
-    """The reading's class on the screen it comes from (screen.csv): a confirmation runs only large ones."""
-    cells = pd.read_csv(screen_csv)
-    row = cells[(cells.method == rule["method"]) & (cells.variant == reading)]
-    if row.empty:
-        raise ValueError(f"confirmation: reading {reading!r} is not a cell of the screen {screen_csv} "
-                         f"(its {rule['method']} cells: {sorted(cells[cells.method == rule['method']].variant)})")
-    cls = row["class"].iloc[0]
-    if cls != "large":
-        raise ValueError(f"confirmation: reading {reading!r} is {cls!r} on the screen {screen_csv}, not 'large': "
-                         f"the rule confirms only the readings that were large there")
-    return cls
+def screen_record_paths(cfg: dict) -> list[str]:
+    """The committed run rows of the screen a confirmation config (`confirmation` block) confirms: its
+    baseline's and its readings' runs on the screen's dataset and the config's seeds (none without the block)."""
+    block = cfg.get("confirmation")
+    if not block:
+        return []
+    method, root = cfg["screen"]["method"], Path(block["screen_records"]) / "runs"
+    return [str(root / method / block["screen_dataset"] / variant / f"seed{seed}.csv")
+            for variant in [cfg["screen"]["baseline"], *block["readings"]] for seed in cfg["seeds"]]
+
+
+def screen_classes(screen_runs: pd.DataFrame, rule: dict) -> dict[str, str]:
+    """Each confirmed reading's class on the screen, from the screen's runs of `rule["baseline"]` and the
+    readings (`load_finals` rows of its committed records): a confirmation runs only the large ones, and
+    refuses, naming it, any other."""
+    classes = {}
+    for reading in rule["readings"]:
+        cell = screen_runs[screen_runs.variant == reading]
+        effect = baseline_effect(screen_runs, cell.dataset.iloc[0], rule["method"], reading, cell,
+                                 {**rule, "scale": []})
+        if effect["class"] != "large":
+            raise ValueError(f"confirmation: reading {reading!r} is {effect['class']!r} on the screen (effect "
+                             f"{effect['effect']:+.1f} against {rule['baseline']!r}, seeds "
+                             f"{sorted(cell.seed)}), not 'large': the rule confirms only the readings large there")
+        classes[reading] = f"{effect['effect']:+.1f}, large"
+    return classes
 
 
 def confirmation_table(cells: pd.DataFrame, rule: dict, datasets: list[str]) -> pd.DataFrame:
@@ -258,11 +273,13 @@ def render_confirmation(table: pd.DataFrame, verdicts: dict[str, str], rule: dic
     return "\n".join(lines)
 
 
-def write_confirmation(runs: pd.DataFrame, costs: pd.DataFrame, rule: dict, datasets: list[str], screen_csv,
-                       out_prefix, title: str, about: str, descriptions: dict[str, str]) -> dict[str, str]:
-    """`<out_prefix>.csv` and `.md` of a confirmation (config `confirmation`), each written atomically; the
-    readings' verdicts. Refuses a reading that was not large on `screen_csv`."""
-    classes = {reading: screen_class(screen_csv, reading, rule) for reading in rule["readings"]}
+def write_confirmation(runs: pd.DataFrame, costs: pd.DataFrame, rule: dict, datasets: list[str],
+                       screen_runs: pd.DataFrame, out_prefix, title: str, about: str,
+                       descriptions: dict[str, str]) -> dict[str, str]:
+    """`<out_prefix>.csv` and `.md` of a confirmation (`rule`: the screen's rule with the config's
+    `confirmation` block), each written atomically; the readings' verdicts. Refuses a reading that was not
+    large on the screen (`screen_runs`: `load_finals` rows of its baseline's and readings' runs)."""
+    classes = screen_classes(screen_runs, rule)
     cells = cell_table(runs, costs, {"method": rule["method"], "readings": [], "scale": []})  # means, no effects
     table = confirmation_table(cells, rule, datasets)
     verdicts = confirmation_verdicts(table, rule["need"])

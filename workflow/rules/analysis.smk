@@ -185,18 +185,19 @@ rule screen:
 
 
 rule confirmation:
-    # A declared confirmation (config `confirmation`; cgcivl.report.screen): each reading that was large on
-    # the screen beside the same baseline on held-out rows, and whether it reproduces by the declared rule.
+    # A declared confirmation (config `confirmation`, an overlay on the screen's config; cgcivl.report.screen):
+    # each reading that was large on the screen beside the same baseline on held-out rows, and whether it
+    # reproduces by the declared rule.
     input:
         analyses=analysis_of(CELLS),
         runs=rows_of(CELLS),
         run_jsons=run_json_of(CELLS),
-        screen=config.get("confirmation", {}).get("screen", []),
+        screen_runs=screen_record_paths(config),
     output:
         csv=f"{FIGS}/confirmation.csv",
         md=f"{FIGS}/confirmation.md",
     params:
-        rule=config.get("confirmation"),
+        rule={**(config.get("screen") or {}), **(config.get("confirmation") or {})},
         datasets=config["datasets"],
         final_evals=config["eval"]["final_evals"],
         title=f"Scale or reading: the confirmation ({NAME})",

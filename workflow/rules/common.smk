@@ -2,6 +2,7 @@
 import sys
 
 from cgcivl.report.ablation import policy_value
+from cgcivl.report.screen import screen_record_paths
 
 
 # Snakemake's report (`snakemake --report ...`)

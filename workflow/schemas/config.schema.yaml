@@ -380,9 +380,9 @@ properties:
     description: >
       the rule of a declared screen (rule screen, cgcivl.report.screen): a reading's effect is its mean success
       minus the baseline variant's, a scale cell's minus scale_baseline's of the same method and seeds; an
-      effect of at least `large` points is large, under `none` no effect; null in an overlay that reads no
-      screen (a confirmation reads the screen's cells from its screen.csv)
-    type: [object, "null"]
+      effect of at least `large` points is large, under `none` no effect (in a confirmation overlay: the
+      screen's rule, which the confirmation is read by)
+    type: object
     additionalProperties: false
     required: [baseline, readings, scale_baseline, scale, method, large, none]
     properties:
@@ -395,17 +395,17 @@ properties:
       none: {type: number, exclusiveMinimum: 0}
   confirmation:
     description: >
-      a declared confirmation (rule confirmation, cgcivl.report.screen): each of `readings`, large for `method`
-      on the screen whose cells are `screen` (its screen.csv), reproduces if on at least `need` of the config's
-      datasets its mean success is above `baseline`'s by more than the larger of the two cells' seed stds
+      a declared confirmation (rule confirmation, cgcivl.report.screen), an overlay on a screen's config whose
+      `screen` rule it inherits: each of `readings`, large for the screen's method on `screen_dataset` in the
+      screen's committed records under `screen_records`, reproduces if on at least `need` of this config's
+      datasets its mean success is above the screen's baseline's by more than the larger of the two seed stds
     type: object
     additionalProperties: false
-    required: [screen, baseline, readings, method, need]
+    required: [screen_records, screen_dataset, readings, need]
     properties:
-      screen: {type: string}
-      baseline: {type: string}
-      readings: {type: array, minItems: 1, items: {type: string}}
-      method: {enum: [gcbc, gcivl, gciql, qrl, crl, hiql, cgcivl]}
+      screen_records: {type: string}
+      screen_dataset: {type: string}
+      readings: {type: array, minItems: 1, uniqueItems: true, items: {type: string}}
       need: {type: integer, minimum: 1}
   selection:
     description: >
