@@ -152,6 +152,7 @@ def test_the_confirmation_renders_every_row_and_the_verdict(tmp_path):
                                     screen, tmp_path / "confirmation", "T", "about", {"r2": "R2"})
     assert verdicts == {"r2": "reproduces"}
     md = (tmp_path / "confirmation.md").read_text()
-    assert "## r2: R2 (on the screen: +30.0, large)" in md and "| row4 | no runs yet |" in md and "| row0 | 6 7 8 | 60.0 ± 8.2 | 30.0 ± 0.0 | +30.0 | 8.2 | yes |" in md
+    assert "## r2: R2 (on the screen: +30.0, large)" in md and "| row4 | no runs yet |" in md
+    assert "| row0 | 6 7 8 | 60.0 ± 8.2 | 30.0 ± 0.0 | +30.0 | 8.2 | yes |" in md
     assert "**r2 reproduces**: above by more than the margin on 4 of 5 rows (the rule needs 4)." in md
     assert set(pd.read_csv(tmp_path / "confirmation.csv").verdict) == {"reproduces"}

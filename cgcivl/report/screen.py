@@ -182,9 +182,6 @@ def write_screen(runs: pd.DataFrame, costs: pd.DataFrame, rule: dict, expected: 
     return cells, verdict
 
 
-VERDICTS = ("reproduces", "does not reproduce", "pending")
-
-
 def screen_record_paths(cfg: dict) -> list[str]:
     """The committed run rows of the screen a confirmation config (`confirmation` block) confirms: its
     baseline's and its readings' runs on the screen's dataset and the config's seeds (none without the block)."""
@@ -203,6 +200,9 @@ def screen_classes(screen_runs: pd.DataFrame, rule: dict) -> dict[str, str]:
     classes = {}
     for reading in rule["readings"]:
         cell = screen_runs[screen_runs.variant == reading]
+        if cell.empty:
+            raise ValueError(f"confirmation: reading {reading!r} has no runs on the screen; its variants there: "
+                             f"{sorted(set(screen_runs.variant))}")
         effect = baseline_effect(screen_runs, cell.dataset.iloc[0], rule["method"], reading, cell,
                                  {**rule, "scale": []})
         if effect["class"] != "large":
@@ -227,8 +227,9 @@ def confirmation_table(cells: pd.DataFrame, rule: dict, datasets: list[str]) -> 
                 r, a = mine.loc[(dataset, reading)], mine.loc[(dataset, rule["baseline"])]
                 margin = max(r["success std"], a["success std"])
                 diff = r["success mean"] - a["success mean"]
-                row.update({"seeds": r["seeds"], "n_seeds": r["n_seeds"], "reading_mean": r["success mean"], "reading_std": r["success std"],
-                            "baseline_mean": a["success mean"], "baseline_std": a["success std"], "margin": margin,
+                row.update({"seeds": r["seeds"], "n_seeds": r["n_seeds"], "reading_mean": r["success mean"],
+                            "reading_std": r["success std"], "baseline_mean": a["success mean"],
+                            "baseline_std": a["success std"], "margin": margin,
                             "difference": diff, "above": bool(diff > margin)})
             else:
                 row.update({"seeds": "", "above": None})
@@ -248,7 +249,7 @@ def confirmation_verdicts(table: pd.DataFrame, need: int) -> dict[str, str]:
     return verdicts
 
 
-def render_confirmation(table: pd.DataFrame, verdicts: dict[str, str], rule: dict, screen_classes: dict[str, str],
+def render_confirmation(table: pd.DataFrame, verdicts: dict[str, str], rule: dict, classes: dict[str, str],
                         title: str, about: str, descriptions: dict[str, str]) -> str:
     n = table.dataset.nunique()
     lines = [f"# {title}", "", about, "",
@@ -259,7 +260,7 @@ def render_confirmation(table: pd.DataFrame, verdicts: dict[str, str], rule: dic
              f"`{rule['baseline']}`'s by more than the larger of the two cells' standard deviations.", ""]
     head = ["dataset", "seeds", "reading", rule["baseline"], "difference", "margin (larger std)", "above by more"]
     for reading, g in table.groupby("reading", sort=False):
-        lines += [f"## {reading}: {descriptions.get(reading, '')} (on the screen: {screen_classes[reading]})", ""]
+        lines += [f"## {reading}: {descriptions.get(reading, '')} (on the screen: {classes[reading]})", ""]
         body = [[r.dataset, r.seeds or "no runs yet",
                  *(("", "", "", "", "pending") if r.above is None or pd.isna(r.above) else
                    (fmt(r.reading_mean, r.reading_std, "success", r.n_seeds),
