@@ -27,6 +27,7 @@ from pathlib import Path
 import pandas as pd
 
 from cgcivl import io
+from cgcivl.config import Cell
 from cgcivl.report.ablation import BASELINE_NAMES, ERRORS, SIGNS
 
 OUTCOMES = ("scale", "reading", "both", "neither", "pending")
@@ -188,9 +189,9 @@ def screen_record_paths(cfg: dict) -> list[str]:
     block = cfg.get("confirmation")
     if not block:
         return []
-    method, root = cfg["screen"]["method"], Path(block["screen_records"]) / "runs"
-    return [str(root / method / block["screen_dataset"] / variant / f"seed{seed}.csv")
-            for variant in [cfg["screen"]["baseline"], *block["readings"]] for seed in cfg["seeds"]]
+    cells = [Cell(cfg["screen"]["method"], block["screen_dataset"], variant, seed)
+             for variant in [cfg["screen"]["baseline"], *block["readings"]] for seed in cfg["seeds"]]
+    return [str(Path(block["screen_records"]) / f"{cell.run_dir}.csv") for cell in cells]  # as records commit them
 
 
 def screen_classes(screen_runs: pd.DataFrame, rule: dict) -> dict[str, str]:
