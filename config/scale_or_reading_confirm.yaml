@@ -13,5 +13,5 @@ variants: [default, r2-tight]
 confirmation:
   screen_records: paper_figs/scale_or_reading   # the screen's committed runs, where each reading's class is read
   screen_dataset: pointmaze-large-stitch-v0
-  readings: [r2-tight]    # large on the screen: +23.0 (38.0 against A's 15.0, seeds 6-8)
+  readings: [r2-tight]    # large on the screen (rule confirmation re-reads its class from the records)
   need: 4                 # rows of the five
