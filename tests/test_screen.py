@@ -72,9 +72,12 @@ def test_the_outcome_waits_for_every_cell_the_rule_reads():
 def test_the_rendered_screen_states_the_rule_and_the_outcome(tmp_path):
     r, c = runs({**BASE, ("cgcivl", "r1"): [55, 55, 55], ("cgcivl", "eta0"): [30, 30, 30],
                  ("cgcivl", "size-d"): [30, 30, 30], ("cgcivl", "size-f"): [20]})
-    cells, verdict = S.write_screen(r, c, RULE, sorted({*BASE, ("cgcivl", "r1")}), tmp_path / "screen", "t", "a", {})
+    cells, verdict = S.write_screen(r, c, RULE, sorted({*BASE, ("cgcivl", "r1")}), tmp_path / "screen", "t", "a", {}, 2)
     text = (tmp_path / "screen.md").read_text()
     assert verdict == "reading" and "**The gap is reading**" in text and "+25.0 vs default" in text and "large" in text
+    assert "success (%, the mean of each run's last 2 evaluations)" in text
+    S.write_screen(r, c, RULE, sorted({*BASE, ("cgcivl", "r1")}), tmp_path / "one", "t", "a", {}, 1)
+    assert "success (%, each run's last evaluation)" in (tmp_path / "one.md").read_text()
     assert pd.read_csv(tmp_path / "screen.csv").outcome.eq("reading").all()
 
 
@@ -149,7 +152,7 @@ def test_the_confirmation_renders_every_row_and_the_verdict(tmp_path):
         r.append(rows.assign(dataset=f"row{i}")), c.append(costs.assign(dataset=f"row{i}"))
     screen = screen_rows({"default": [30, 30, 30], "r2": [60, 60, 60]})
     verdicts = S.write_confirmation(pd.concat(r), pd.concat(c), {**RULE, **CONFIRM}, [f"row{i}" for i in range(5)],
-                                    screen, tmp_path / "confirmation", "T", "about", {"r2": "R2"})
+                                    screen, tmp_path / "confirmation", "T", "about", {"r2": "R2"}, 2)
     assert verdicts == {"r2": "reproduces"}
     md = (tmp_path / "confirmation.md").read_text()
     assert "## r2: R2 (on the screen: +30.0, large)" in md and "| row4 | no runs yet |" in md

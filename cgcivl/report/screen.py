@@ -123,11 +123,18 @@ def fmt(mean: float, std: float, col: str, n_seeds: int) -> str:
     return f"{mean:.{digits}f}" + ("" if pd.isna(std) or n_seeds < 2 else f" ± {std:.{digits}f}")
 
 
+def success_words(final_evals: int) -> str:
+    """What a run's success is: '(%, the mean of each run's last 2 evaluations)', or its last one."""
+    if final_evals == 1:
+        return "(%, each run's last evaluation)"
+    return f"(%, the mean of each run's last {io.counted(final_evals, 'evaluation')})"
+
+
 def render_markdown(cells: pd.DataFrame, rule: dict, verdict: str, missing: list[str], title: str, about: str,
-                    descriptions: dict[str, str]) -> str:
+                    descriptions: dict[str, str], final_evals: int) -> str:
     lines = [f"# {title}", "", about, "",
-             f"Each cell: mean ± std over its seeds (ddof 0) of the runs' success (%, the mean of each run's last two "
-             f"evaluations) and of Section 3 on each run's last parameters, for the value its policy reads (CGCIVL: "
+             f"Each cell: mean ± std over its seeds (ddof 0) of the runs' success {success_words(final_evals)} "
+             f"and of Section 3 on each run's last parameters, for the value its policy reads (CGCIVL: "
              f"V_theta_v, V_theta_d where its policy reads it; HIQL: V; QRL: -d in undiscounted steps, so its errors "
              f"are on another scale; signs compare). Cost: training hours and evaluation minutes per run, training "
              f"steps/s (one job per core, two side by side). The rule, declared before the first run: a reading's "
@@ -170,16 +177,17 @@ def run_costs(run_json_paths) -> pd.DataFrame:
 
 
 def write_screen(runs: pd.DataFrame, costs: pd.DataFrame, rule: dict, expected: list[tuple[str, str]], out_prefix,
-                 title: str, about: str, descriptions: dict[str, str]) -> tuple[pd.DataFrame, str]:
+                 title: str, about: str, descriptions: dict[str, str], final_evals: int) -> tuple[pd.DataFrame, str]:
     """`<out_prefix>.csv` (a row per cell) and `.md` (tables and the outcome), each written atomically.
-    `expected`: every (method, variant) the config runs, so that the outcome waits for missing ones."""
+    `expected`: every (method, variant) the config runs, so that the outcome waits for missing ones;
+    `final_evals`: how many last evaluations a run's success averages (the caption says it)."""
     cells = cell_table(runs, costs, rule)
     verdict, missing = outcome(cells, rule, expected)
     out_prefix = Path(out_prefix)
     with io.atomic_path(out_prefix.with_suffix(".csv")) as tmp:
         cells.assign(outcome=verdict).to_csv(tmp, index=False, float_format="%.5g")
     with io.atomic_path(out_prefix.with_suffix(".md")) as tmp:
-        Path(tmp).write_text(render_markdown(cells, rule, verdict, missing, title, about, descriptions))
+        Path(tmp).write_text(render_markdown(cells, rule, verdict, missing, title, about, descriptions, final_evals))
     return cells, verdict
 
 
@@ -238,25 +246,29 @@ def confirmation_table(cells: pd.DataFrame, rule: dict, datasets: list[str]) -> 
     return pd.DataFrame(rows)
 
 
+def rows_above(rows: pd.DataFrame) -> int:
+    """How many of a reading's confirmation rows pass (`above` is None while a row is pending)."""
+    return int((rows.above == True).sum())  # noqa: E712
+
+
 def confirmation_verdicts(table: pd.DataFrame, need: int) -> dict[str, str]:
     """Per reading: 'reproduces' once `need` rows pass, 'does not reproduce' once too few rows are left to
     reach `need`, else 'pending'."""
     verdicts = {}
     for reading, g in table.groupby("reading", sort=False):
-        passed = int((g.above == True).sum())  # noqa: E712 (None while pending)
-        open_rows = int(g.above.isna().sum())
+        passed, open_rows = rows_above(g), int(g.above.isna().sum())
         verdicts[reading] = ("reproduces" if passed >= need else "does not reproduce" if passed + open_rows < need
                              else "pending")
     return verdicts
 
 
 def render_confirmation(table: pd.DataFrame, verdicts: dict[str, str], rule: dict, classes: dict[str, str],
-                        title: str, about: str, descriptions: dict[str, str]) -> str:
+                        title: str, about: str, descriptions: dict[str, str], final_evals: int) -> str:
     n = table.dataset.nunique()
     lines = [f"# {title}", "", about, "",
              f"Each reading that was large on the screen, beside `{rule['baseline']}` on the same seeds and steps, "
              f"on {n} rows the screen did not use. Success: mean ± std over the seeds (ddof 0) of each run's "
-             f"success (%, the mean of its last two evaluations). The rule, declared before the screen's first run: "
+             f"success {success_words(final_evals)}. The rule, declared before the screen's first run: "
              f"the reading reproduces if on at least {rule['need']} of the {n} rows its mean is above "
              f"`{rule['baseline']}`'s by more than the larger of the two cells' standard deviations.", ""]
     head = ["dataset", "seeds", "reading", rule["baseline"], "difference", "margin (larger std)", "above by more"]
@@ -268,16 +280,15 @@ def render_confirmation(table: pd.DataFrame, verdicts: dict[str, str], rule: dic
                     fmt(r.baseline_mean, r.baseline_std, "success", r.n_seeds),
                     f"{r.difference:+.1f}", f"{r.margin:.1f}", "yes" if r.above else "no"))]
                 for r in g.itertuples()]
-        passed = int((g.above == True).sum())  # noqa: E712
         lines += io.markdown_table(head, body) + ["", f"**{reading} {verdicts[reading]}**: above by more than the "
-                                                     f"margin on {passed} of {len(g)} rows (the rule needs "
+                                                     f"margin on {rows_above(g)} of {len(g)} rows (the rule needs "
                                                      f"{rule['need']}).", ""]
     return "\n".join(lines)
 
 
 def write_confirmation(runs: pd.DataFrame, costs: pd.DataFrame, rule: dict, datasets: list[str],
                        screen_runs: pd.DataFrame, out_prefix, title: str, about: str,
-                       descriptions: dict[str, str]) -> dict[str, str]:
+                       descriptions: dict[str, str], final_evals: int) -> dict[str, str]:
     """`<out_prefix>.csv` and `.md` of a confirmation (`rule`: the screen's rule with the config's
     `confirmation` block), each written atomically; the readings' verdicts. Refuses a reading that was not
     large on the screen (`screen_runs`: `load_finals` rows of its baseline's and readings' runs)."""
@@ -289,5 +300,5 @@ def write_confirmation(runs: pd.DataFrame, costs: pd.DataFrame, rule: dict, data
     with io.atomic_path(out_prefix.with_suffix(".csv")) as tmp:
         table.assign(verdict=table.reading.map(verdicts)).to_csv(tmp, index=False, float_format="%.5g")
     with io.atomic_path(out_prefix.with_suffix(".md")) as tmp:
-        Path(tmp).write_text(render_confirmation(table, verdicts, rule, classes, title, about, descriptions))
+        Path(tmp).write_text(render_confirmation(table, verdicts, rule, classes, title, about, descriptions, final_evals))
     return verdicts

@@ -9,4 +9,4 @@ if p.rule is None:
     raise SystemExit("rule screen: the config has no `screen` block (the rule to read the screen by)")
 runs = ablation_rows(i.analyses, i.runs, p.final_evals, p.policy_values)
 write_screen(runs, run_costs(i.run_jsons), p.rule, [tuple(x) for x in p.expected], Path(out.csv).with_suffix(""),
-             p.title, p.about, p.descriptions)
+             p.title, p.about, p.descriptions, p.final_evals)
