@@ -31,10 +31,15 @@ BASE = {("cgcivl", "default"): [30, 30, 30], ("cgcivl", "size-default"): [20, 30
         ("qrl", "size-default"): [40, 40, 40], ("qrl", "size-d"): [90, 90, 90]}
 
 
+def planned(successes: dict) -> list[tuple[str, str, int]]:
+    """The (method, variant, seed) runs of `runs`' cells, as the config would plan them."""
+    return sorted((m, v, s) for (m, v), values in successes.items() for s in (6, 7, 8)[:len(values)])
+
+
 def read(successes):
     r, c = runs({**BASE, **successes})
     cells = S.cell_table(r, c, RULE)
-    return cells, S.outcome(cells, RULE, sorted({*BASE, *successes}))
+    return cells, S.outcome(cells, RULE, planned({**BASE, **successes}))
 
 
 def test_effects_are_read_against_the_cells_baseline_on_the_same_seeds():
@@ -61,8 +66,12 @@ def test_the_outcome_follows_the_declared_rule(reading, scale, verdict):
 def test_the_outcome_waits_for_every_cell_the_rule_reads():
     r, c = runs({**BASE, ("cgcivl", "r1"): [90, 90, 90]})
     cells = S.cell_table(r, c, RULE)
-    got, missing = S.outcome(cells, RULE, sorted({*BASE, ("cgcivl", "r1"), ("cgcivl", "eta0"), ("cgcivl", "size-d")}))
+    plan = planned({**BASE, **{("cgcivl", v): [0, 0, 0] for v in ("r1", "eta0", "size-d")}})
+    got, missing = S.outcome(cells, RULE, plan)
     assert got == "pending" and missing == ["cgcivl eta0", "cgcivl size-d"]
+    r1_on_two = r[~((r.variant == "r1") & (r.seed == 8))], c[~((c.variant == "r1") & (c.seed == 8))]
+    got, missing = S.outcome(S.cell_table(*r1_on_two, RULE), RULE, plan)  # a restricted render: seeds 6 and 7 only
+    assert got == "pending" and missing == ["cgcivl r1 (seeds 6 7 of 6 7 8)", "cgcivl eta0", "cgcivl size-d"]
     r, c = runs({**BASE, ("cgcivl", "r1"): [90, 90, 90]})
     r, c = r[~((r.variant == "default") & (r.seed == 8))], c[~((c.variant == "default") & (c.seed == 8))]
     cells = S.cell_table(r, c, RULE)  # A lacks seed 8: r1's effect cannot be read yet
@@ -70,13 +79,14 @@ def test_the_outcome_waits_for_every_cell_the_rule_reads():
 
 
 def test_the_rendered_screen_states_the_rule_and_the_outcome(tmp_path):
-    r, c = runs({**BASE, ("cgcivl", "r1"): [55, 55, 55], ("cgcivl", "eta0"): [30, 30, 30],
-                 ("cgcivl", "size-d"): [30, 30, 30], ("cgcivl", "size-f"): [20]})
-    cells, verdict = S.write_screen(r, c, RULE, sorted({*BASE, ("cgcivl", "r1")}), tmp_path / "screen", "t", "a", {}, 2)
+    cells_run = {**BASE, ("cgcivl", "r1"): [55, 55, 55], ("cgcivl", "eta0"): [30, 30, 30],
+                 ("cgcivl", "size-d"): [30, 30, 30], ("cgcivl", "size-f"): [20]}
+    r, c = runs(cells_run)
+    cells, verdict = S.write_screen(r, c, RULE, planned(cells_run), tmp_path / "screen", "t", "a", {}, 2)
     text = (tmp_path / "screen.md").read_text()
     assert verdict == "reading" and "**The gap is reading**" in text and "+25.0 vs default" in text and "large" in text
     assert "success (%, the mean of each run's last 2 evaluations)" in text
-    S.write_screen(r, c, RULE, sorted({*BASE, ("cgcivl", "r1")}), tmp_path / "one", "t", "a", {}, 1)
+    S.write_screen(r, c, RULE, planned(cells_run), tmp_path / "one", "t", "a", {}, 1)
     assert "success (%, each run's last evaluation)" in (tmp_path / "one.md").read_text()
     assert pd.read_csv(tmp_path / "screen.csv").outcome.eq("reading").all()
 

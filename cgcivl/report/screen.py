@@ -9,7 +9,7 @@ the same seeds and steps); a scale cell's is its mean minus `scale_baseline`'s o
 An effect of at least `large` points is large, one under `none` in absolute value is none; between them it
 is small (a gain) or worse (a loss). The outcome, from `method`'s cells: the gap is scale if a scale cell is
 large and no reading is, reading if a reading is large and no scale cell is, both or neither otherwise; while
-a cell the rule reads has no run it is pending. Success decides nothing else.
+a cell the rule reads lacks a run on a seed the config plans (`restrict` aside) it is pending. Success decides nothing else.
 
     confirmation.csv  one row per (reading, dataset) of a confirmation: the reading's and the baseline's means
                       and spreads, the margin to pass, whether the reading passes it
@@ -27,7 +27,7 @@ from pathlib import Path
 import pandas as pd
 
 from cgcivl import io
-from cgcivl.config import Cell
+from cgcivl.config import Cell, cells as planned_cells
 from cgcivl.report.ablation import BASELINE_NAMES, ERRORS, SIGNS
 
 OUTCOMES = ("scale", "reading", "both", "neither", "pending")
@@ -90,15 +90,29 @@ def baseline_effect(runs: pd.DataFrame, dataset: str, method: str, variant: str,
             "class": effect_class(effect, rule["large"], rule["none"])}
 
 
-def outcome(cells: pd.DataFrame, rule: dict, expected: list[tuple[str, str]]) -> tuple[str, list[str]]:
-    """The rule's outcome from `rule["method"]`'s cells, and the cells of `expected` ((method, variant) pairs)
-    it reads that have no result yet (any: 'pending')."""
+def planned_runs(cfg: dict) -> list[tuple[str, str, int]]:
+    """Every (method, variant, seed) the config plans, whatever its `restrict` keeps: the outcome waits for all
+    of them that the rule reads, so a restricted render says 'pending' rather than an outcome of a part."""
+    return sorted({(c.method, c.variant, c.seed) for c in planned_cells({**cfg, "restrict": None})})
+
+
+def seeds_words(seeds) -> str:
+    return " ".join(map(str, sorted(seeds)))  # as cell_table writes a cell's seeds
+
+
+def outcome(cells: pd.DataFrame, rule: dict, expected: list[tuple[str, str, int]]) -> tuple[str, list[str]]:
+    """The rule's outcome from `rule["method"]`'s cells, and the cells it reads (of `expected`, the
+    (method, variant, seed) runs the config plans) without a result on every planned seed (any: 'pending')."""
     method = rule["method"]
-    classes = {r.variant: (r.get("class") if isinstance(r.get("class"), str) else "")
-               for _, r in cells[cells.method == method].iterrows()}
-    read = {rule["baseline"], rule["scale_baseline"], *rule["readings"], *rule["scale"]}
-    missing = [f"{m} {v}" for m, v in expected if m == method and v in read
-               and (v not in classes or classes[v] == "pending")]
+    mine = {r.variant: r for _, r in cells[cells.method == method].iterrows()}
+    classes = {v: (r.get("class") if isinstance(r.get("class"), str) else "") for v, r in mine.items()}
+    read = [rule["baseline"], rule["scale_baseline"], *rule["readings"], *rule["scale"]]
+    missing = []
+    for variant in read:
+        planned = seeds_words(s for m, v, s in expected if (m, v) == (method, variant))
+        have = mine[variant]["seeds"] if variant in mine else ""
+        if have != planned or classes.get(variant) == "pending":
+            missing.append(f"{method} {variant}" + (f" (seeds {have} of {planned})" if have else ""))
     if missing:
         return "pending", missing
     scale = any(classes.get(v) == "large" for v in rule["scale"])
@@ -176,10 +190,11 @@ def run_costs(run_json_paths) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def write_screen(runs: pd.DataFrame, costs: pd.DataFrame, rule: dict, expected: list[tuple[str, str]], out_prefix,
+def write_screen(runs: pd.DataFrame, costs: pd.DataFrame, rule: dict, expected: list[tuple[str, str, int]], out_prefix,
                  title: str, about: str, descriptions: dict[str, str], final_evals: int) -> tuple[pd.DataFrame, str]:
     """`<out_prefix>.csv` (a row per cell) and `.md` (tables and the outcome), each written atomically.
-    `expected`: every (method, variant) the config runs, so that the outcome waits for missing ones;
+    `expected`: every (method, variant, seed) the config plans (`planned_runs`), so that the outcome waits
+    for missing ones;
     `final_evals`: how many last evaluations a run's success averages (the caption says it)."""
     cells = cell_table(runs, costs, rule)
     verdict, missing = outcome(cells, rule, expected)

@@ -170,7 +170,7 @@ rule screen:
     params:
         rule=config.get("screen"),
         final_evals=config["eval"]["final_evals"],
-        expected=sorted({(c.method, c.variant) for c in CELLS}),
+        expected=planned_runs(config),
         title=f"Scale or reading: the screen ({NAME})",
         about=C.describe(config, CELLS),
         descriptions={f"{c.method}/{c.variant}": C.describe_variant(c.variant, config) for c in CELLS},

@@ -2,7 +2,7 @@
 import sys
 
 from cgcivl.report.ablation import policy_value
-from cgcivl.report.screen import screen_record_paths
+from cgcivl.report.screen import planned_runs, screen_record_paths
 
 
 # Snakemake's report (`snakemake --report ...`)
