@@ -32,8 +32,8 @@ BASE = {("cgcivl", "default"): [30, 30, 30], ("cgcivl", "size-default"): [20, 30
 
 
 def planned(successes: dict) -> list[tuple[str, str, int]]:
-    """The (method, variant, seed) runs of `runs`' cells, as the config would plan them."""
-    return sorted((m, v, s) for (m, v), values in successes.items() for s in (6, 7, 8)[:len(values)])
+    """The (method, dataset, variant, seed) runs of `runs`' cells, as the config would plan them."""
+    return sorted((m, "d", v, s) for (m, v), values in successes.items() for s in (6, 7, 8)[:len(values)])
 
 
 def read(successes):
@@ -92,6 +92,7 @@ def test_the_rendered_screen_states_the_rule_and_the_outcome(tmp_path):
 
 
 CONFIRM = {"readings": ["r2"], "need": 4}  # with the screen's rule: baseline default, method cgcivl
+ROWS_PLANNED = [("cgcivl", f"row{i}", v, s) for i in range(5) for v in ("default", "r2") for s in (6, 7, 8)]
 
 
 def confirm(per_row: dict) -> tuple[pd.DataFrame, dict]:
@@ -101,7 +102,7 @@ def confirm(per_row: dict) -> tuple[pd.DataFrame, dict]:
         r, c = runs({("cgcivl", "r2"): reading, ("cgcivl", "default"): base})
         rows.append(r.assign(dataset=dataset)), costs.append(c.assign(dataset=dataset))
     cells = S.cell_table(pd.concat(rows), pd.concat(costs), {"method": "cgcivl", "readings": [], "scale": []})
-    table = S.confirmation_table(cells, {**RULE, **CONFIRM}, [f"row{i}" for i in range(5)])
+    table = S.confirmation_table(cells, {**RULE, **CONFIRM}, [f"row{i}" for i in range(5)], ROWS_PLANNED)
     return table, S.confirmation_verdicts(table, CONFIRM["need"])
 
 
@@ -130,6 +131,12 @@ def test_a_confirmation_is_pending_while_rows_that_could_decide_it_have_no_runs(
     assert table.above.isna().sum() == 2 and verdicts == {"r2": "pending"}
     _, verdicts = confirm({"row0": ([30] * 3, [30] * 3), "row1": ([30] * 3, [30] * 3)})
     assert verdicts == {"r2": "does not reproduce"}  # two rows fail: four of five can no longer pass
+    table, verdicts = confirm({"row0": ABOVE, "row1": ABOVE, "row2": ABOVE, "row3": ([90, 90], [0, 0, 0]),
+                               "row4": ABOVE})  # row3's reading on two of the planned seeds (a restricted render)
+    assert table.above.isna().tolist() == [False, False, False, True, False] and verdicts == {"r2": "reproduces"}
+    assert table.seeds.iloc[3] == "6 7 and 6 7 8 of 6 7 8"
+    _, verdicts = confirm({"row0": ABOVE, "row1": ABOVE, "row2": ABOVE, "row3": ([90, 90], [0, 0])})
+    assert verdicts == {"r2": "pending"}  # three rows pass; row3 is read only on every planned seed
 
 
 def screen_rows(successes: dict) -> pd.DataFrame:
@@ -162,7 +169,7 @@ def test_the_confirmation_renders_every_row_and_the_verdict(tmp_path):
         r.append(rows.assign(dataset=f"row{i}")), c.append(costs.assign(dataset=f"row{i}"))
     screen = screen_rows({"default": [30, 30, 30], "r2": [60, 60, 60]})
     verdicts = S.write_confirmation(pd.concat(r), pd.concat(c), {**RULE, **CONFIRM}, [f"row{i}" for i in range(5)],
-                                    screen, tmp_path / "confirmation", "T", "about", {"r2": "R2"}, 2)
+                                    ROWS_PLANNED, screen, tmp_path / "confirmation", "T", "about", {"r2": "R2"}, 2)
     assert verdicts == {"r2": "reproduces"}
     md = (tmp_path / "confirmation.md").read_text()
     assert "## r2: R2 (on the screen: +30.0, large)" in md and "| row4 | no runs yet |" in md

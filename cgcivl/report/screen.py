@@ -9,7 +9,8 @@ the same seeds and steps); a scale cell's is its mean minus `scale_baseline`'s o
 An effect of at least `large` points is large, one under `none` in absolute value is none; between them it
 is small (a gain) or worse (a loss). The outcome, from `method`'s cells: the gap is scale if a scale cell is
 large and no reading is, reading if a reading is large and no scale cell is, both or neither otherwise; while
-a cell the rule reads lacks a run on a seed the config plans (`restrict` aside) it is pending. Success decides nothing else.
+a cell the rule reads lacks a run on a seed the config plans (`restrict` aside) it is pending. Success decides
+nothing else.
 
     confirmation.csv  one row per (reading, dataset) of a confirmation: the reading's and the baseline's means
                       and spreads, the margin to pass, whether the reading passes it
@@ -90,26 +91,27 @@ def baseline_effect(runs: pd.DataFrame, dataset: str, method: str, variant: str,
             "class": effect_class(effect, rule["large"], rule["none"])}
 
 
-def planned_runs(cfg: dict) -> list[tuple[str, str, int]]:
-    """Every (method, variant, seed) the config plans, whatever its `restrict` keeps: the outcome waits for all
-    of them that the rule reads, so a restricted render says 'pending' rather than an outcome of a part."""
-    return sorted({(c.method, c.variant, c.seed) for c in planned_cells({**cfg, "restrict": None})})
+def planned_runs(cfg: dict) -> list[tuple[str, str, str, int]]:
+    """Every (method, dataset, variant, seed) the config plans, whatever its `restrict` keeps: the outcome and a
+    confirmation wait for all of them that the rule reads, so a restricted render says 'pending' rather than
+    a verdict of a part."""
+    return sorted({(c.method, c.dataset, c.variant, c.seed) for c in planned_cells({**cfg, "restrict": None})})
 
 
 def seeds_words(seeds) -> str:
     return " ".join(map(str, sorted(seeds)))  # as cell_table writes a cell's seeds
 
 
-def outcome(cells: pd.DataFrame, rule: dict, expected: list[tuple[str, str, int]]) -> tuple[str, list[str]]:
-    """The rule's outcome from `rule["method"]`'s cells, and the cells it reads (of `expected`, the
-    (method, variant, seed) runs the config plans) without a result on every planned seed (any: 'pending')."""
+def outcome(cells: pd.DataFrame, rule: dict, expected: list[tuple[str, str, str, int]]) -> tuple[str, list[str]]:
+    """The rule's outcome from `rule["method"]`'s cells, and the cells it reads (of `expected`, the runs the
+    config plans, `planned_runs`) without a result on every planned seed (any: 'pending')."""
     method = rule["method"]
     mine = {r.variant: r for _, r in cells[cells.method == method].iterrows()}
     classes = {v: (r.get("class") if isinstance(r.get("class"), str) else "") for v, r in mine.items()}
     read = [rule["baseline"], rule["scale_baseline"], *rule["readings"], *rule["scale"]]
     missing = []
     for variant in read:
-        planned = seeds_words(s for m, v, s in expected if (m, v) == (method, variant))
+        planned = seeds_words(s for m, _, v, s in expected if (m, v) == (method, variant))
         have = mine[variant]["seeds"] if variant in mine else ""
         if have != planned or classes.get(variant) == "pending":
             missing.append(f"{method} {variant}" + (f" (seeds {have} of {planned})" if have else ""))
@@ -190,10 +192,11 @@ def run_costs(run_json_paths) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def write_screen(runs: pd.DataFrame, costs: pd.DataFrame, rule: dict, expected: list[tuple[str, str, int]], out_prefix,
-                 title: str, about: str, descriptions: dict[str, str], final_evals: int) -> tuple[pd.DataFrame, str]:
+def write_screen(runs: pd.DataFrame, costs: pd.DataFrame, rule: dict, expected: list[tuple[str, str, str, int]],
+                 out_prefix, title: str, about: str, descriptions: dict[str, str],
+                 final_evals: int) -> tuple[pd.DataFrame, str]:
     """`<out_prefix>.csv` (a row per cell) and `.md` (tables and the outcome), each written atomically.
-    `expected`: every (method, variant, seed) the config plans (`planned_runs`), so that the outcome waits
+    `expected`: every run the config plans (`planned_runs`), so that the outcome waits
     for missing ones;
     `final_evals`: how many last evaluations a run's success averages (the caption says it)."""
     cells = cell_table(runs, costs, rule)
@@ -237,18 +240,22 @@ def screen_classes(screen_runs: pd.DataFrame, rule: dict) -> dict[str, str]:
     return classes
 
 
-def confirmation_table(cells: pd.DataFrame, rule: dict, datasets: list[str]) -> pd.DataFrame:
+def confirmation_table(cells: pd.DataFrame, rule: dict, datasets: list[str],
+                       expected: list[tuple[str, str, str, int]]) -> pd.DataFrame:
     """One row per (reading, dataset of `datasets`) from `cell_table` rows of `rule["method"]`: the reading's
     and the baseline's mean and std of success over the same seeds, the margin (the larger std), the
-    difference and whether it passes (NaN/None while a cell has no runs or they do not share seeds)."""
-    mine = cells[cells.method == rule["method"]].set_index(["dataset", "variant"])
+    difference and whether it passes (None while either cell lacks a run on a seed of `expected`, the runs
+    the config plans; `seeds` then says which it has)."""
+    method, baseline = rule["method"], rule["baseline"]
+    mine = cells[cells.method == method].set_index(["dataset", "variant"])
     rows = []
     for reading in rule["readings"]:
         for dataset in datasets:
-            row = {"reading": reading, "dataset": dataset, "baseline": rule["baseline"]}
-            have = {(dataset, reading), (dataset, rule["baseline"])} <= set(mine.index)
-            if have and mine.loc[(dataset, reading), "seeds"] == mine.loc[(dataset, rule["baseline"]), "seeds"]:
-                r, a = mine.loc[(dataset, reading)], mine.loc[(dataset, rule["baseline"])]
+            row = {"reading": reading, "dataset": dataset, "baseline": baseline}
+            planned = seeds_words(s for m, d, v, s in expected if (m, d, v) == (method, dataset, reading))
+            have = [mine.loc[(dataset, v), "seeds"] if (dataset, v) in mine.index else "" for v in (reading, baseline)]
+            if have == [planned, planned]:
+                r, a = mine.loc[(dataset, reading)], mine.loc[(dataset, baseline)]
                 margin = max(r["success std"], a["success std"])
                 diff = r["success mean"] - a["success mean"]
                 row.update({"seeds": r["seeds"], "n_seeds": r["n_seeds"], "reading_mean": r["success mean"],
@@ -256,7 +263,8 @@ def confirmation_table(cells: pd.DataFrame, rule: dict, datasets: list[str]) -> 
                             "baseline_std": a["success std"], "margin": margin,
                             "difference": diff, "above": bool(diff > margin)})
             else:
-                row.update({"seeds": "", "above": None})
+                row.update({"seeds": "" if have == ["", ""] else f"{have[0] or 'none'} and {have[1] or 'none'} of "
+                                                                   f"{planned}", "above": None})
             rows.append(row)
     return pd.DataFrame(rows)
 
@@ -302,18 +310,20 @@ def render_confirmation(table: pd.DataFrame, verdicts: dict[str, str], rule: dic
 
 
 def write_confirmation(runs: pd.DataFrame, costs: pd.DataFrame, rule: dict, datasets: list[str],
-                       screen_runs: pd.DataFrame, out_prefix, title: str, about: str,
-                       descriptions: dict[str, str], final_evals: int) -> dict[str, str]:
+                       expected: list[tuple[str, str, str, int]], screen_runs: pd.DataFrame, out_prefix,
+                       title: str, about: str, descriptions: dict[str, str], final_evals: int) -> dict[str, str]:
     """`<out_prefix>.csv` and `.md` of a confirmation (`rule`: the screen's rule with the config's
-    `confirmation` block), each written atomically; the readings' verdicts. Refuses a reading that was not
-    large on the screen (`screen_runs`: `load_finals` rows of its baseline's and readings' runs)."""
+    `confirmation` block; `expected`: the runs the config plans, `planned_runs`), each written atomically; the
+    readings' verdicts. Refuses a reading that was not large on the screen (`screen_runs`: `load_finals` rows
+    of its baseline's and readings' runs)."""
     classes = screen_classes(screen_runs, rule)
     cells = cell_table(runs, costs, {"method": rule["method"], "readings": [], "scale": []})  # means, no effects
-    table = confirmation_table(cells, rule, datasets)
+    table = confirmation_table(cells, rule, datasets, expected)
     verdicts = confirmation_verdicts(table, rule["need"])
     out_prefix = Path(out_prefix)
     with io.atomic_path(out_prefix.with_suffix(".csv")) as tmp:
         table.assign(verdict=table.reading.map(verdicts)).to_csv(tmp, index=False, float_format="%.5g")
     with io.atomic_path(out_prefix.with_suffix(".md")) as tmp:
-        Path(tmp).write_text(render_confirmation(table, verdicts, rule, classes, title, about, descriptions, final_evals))
+        Path(tmp).write_text(render_confirmation(table, verdicts, rule, classes, title, about, descriptions,
+                                                 final_evals))
     return verdicts

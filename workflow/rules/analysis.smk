@@ -199,6 +199,7 @@ rule confirmation:
     params:
         rule={**(config.get("screen") or {}), **(config.get("confirmation") or {})},
         datasets=config["datasets"],
+        expected=planned_runs(config),
         final_evals=config["eval"]["final_evals"],
         title=f"Scale or reading: the confirmation ({NAME})",
         about=C.describe(config, CELLS),

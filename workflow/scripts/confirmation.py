@@ -9,5 +9,6 @@ i, p, out = snakemake.input, snakemake.params, snakemake.output  # noqa: F821
 if "need" not in p.rule:
     raise SystemExit("rule confirmation: the config has no `confirmation` block (the readings and rows to confirm)")
 runs = ablation_rows(i.analyses, i.runs, p.final_evals, p.policy_values)
-write_confirmation(runs, run_costs(i.run_jsons), p.rule, list(p.datasets), load_finals(i.screen_runs, p.final_evals),
+write_confirmation(runs, run_costs(i.run_jsons), p.rule, list(p.datasets), [tuple(x) for x in p.expected],
+                   load_finals(i.screen_runs, p.final_evals),
                    Path(out.csv).with_suffix(""), p.title, p.about, p.descriptions, p.final_evals)
