@@ -9,9 +9,9 @@ name: scale_or_reading_confirm
 methods: [cgcivl]
 datasets: [pointmaze-medium-navigate-v0, pointmaze-large-navigate-v0, pointmaze-giant-navigate-v0,
            pointmaze-medium-stitch-v0, pointmaze-giant-stitch-v0]
-variants: [default, r2-tight]
+variants: [default, r2-tight, r1-expectile]
 confirmation:
   screen_records: paper_figs/scale_or_reading   # the screen's committed runs, where each reading's class is read
   screen_dataset: pointmaze-large-stitch-v0
-  readings: [r2-tight]    # large on the screen (rule confirmation re-reads its class from the records)
+  readings: [r2-tight, r1-expectile]   # large on the screen (rule confirmation re-reads each class from the records)
   need: 4                 # rows of the five

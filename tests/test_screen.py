@@ -15,6 +15,11 @@ def test_effect_classes_at_the_rules_bounds(effect, cls):
     assert S.effect_class(effect, 20.0, 10.0) == cls
 
 
+def test_an_effect_on_the_bound_is_large_whatever_its_floats_last_digit():
+    assert (49 / 3 + 20) - 49 / 3 < 20.0 and S.effect_class((49 / 3 + 20) - 49 / 3, 20.0, 10.0) == "large"
+    assert S.effect_class(10.0 - 1e-12, 20.0, 10.0) == "small" and S.effect_class(19.99, 20.0, 10.0) == "small"
+
+
 def runs(successes: dict) -> tuple[pd.DataFrame, pd.DataFrame]:
     """ablation-style rows and costs from {(method, variant): [success per seed 6, 7, 8, ...]}."""
     rows, costs = [], []

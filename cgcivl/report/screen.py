@@ -36,8 +36,13 @@ OUTCOMES = ("scale", "reading", "both", "neither", "pending")
 COLUMNS = ["success", "signs subgoal, cross far", *[k for k in SIGNS if k != "signs subgoal, cross far"], *ERRORS]
 
 
+EFFECT_DECIMALS = 6  # a difference of mean successes (each a share of episodes, in %) is exact far above this
+
+
 def effect_class(effect: float, large: float, none: float) -> str:
-    """'large' (a gain of at least `large`), 'none' (|effect| under `none`), else 'small' or 'worse'."""
+    """'large' (a gain of at least `large`), 'none' (|effect| under `none`), else 'small' or 'worse'. The
+    effect is rounded first, so that a gain on the bound (35.0 - 15.0) is not lost to a float's last digit."""
+    effect = round(effect, EFFECT_DECIMALS)
     if effect >= large:
         return "large"
     if abs(effect) < none:
