@@ -59,7 +59,7 @@ def cell_table(runs: pd.DataFrame, costs: pd.DataFrame, rule: dict) -> pd.DataFr
     runs = runs.merge(costs, on=[*keys, "seed"], how="left", validate="one_to_one")
     rows = []
     for (dataset, method, variant), g in runs.groupby(keys, sort=False):
-        row = {"dataset": dataset, "method": method, "variant": variant, "seeds": " ".join(map(str, sorted(g.seed))),
+        row = {"dataset": dataset, "method": method, "variant": variant, "seeds": seeds_words(g.seed),
                "n_seeds": len(g), "train_steps": int(g.train_steps.iloc[0]),
                "train_h_per_run": g.train_time_s.mean() / 3600, "eval_min_per_run": g.eval_time_s.mean() / 60,
                "steps_per_s": g.train_steps_per_s.mean()}
@@ -104,7 +104,7 @@ def planned_runs(cfg: dict) -> list[tuple[str, str, str, int]]:
 
 
 def seeds_words(seeds) -> str:
-    return " ".join(map(str, sorted(seeds)))  # as cell_table writes a cell's seeds
+    return " ".join(map(str, sorted(seeds)))  # a cell's seeds, as cell_table and the plan compare them
 
 
 def outcome(cells: pd.DataFrame, rule: dict, expected: list[tuple[str, str, str, int]]) -> tuple[str, list[str]]:
