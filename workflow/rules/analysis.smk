@@ -170,7 +170,7 @@ rule screen:
     params:
         rule=config.get("screen"),
         final_evals=config["eval"]["final_evals"],
-        expected=planned_runs(config),
+        expected=lambda wildcards: planned_runs(config),  # resolved only when the rule is in the DAG
         title=f"Scale or reading: the screen ({NAME})",
         about=C.describe(config, CELLS),
         descriptions={f"{c.method}/{c.variant}": C.describe_variant(c.variant, config) for c in CELLS},
@@ -199,7 +199,7 @@ rule confirmation:
     params:
         rule={**(config.get("screen") or {}), **(config.get("confirmation") or {})},
         datasets=config["datasets"],
-        expected=planned_runs(config),
+        expected=lambda wildcards: planned_runs(config),  # resolved only when the rule is in the DAG
         final_evals=config["eval"]["final_evals"],
         title=f"Scale or reading: the confirmation ({NAME})",
         about=C.describe(config, CELLS),
