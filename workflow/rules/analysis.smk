@@ -138,9 +138,9 @@ rule ablation:
     params:
         final_evals=config["eval"]["final_evals"],
         title=f"Ablation: what each part contributes ({NAME})",
-        about=C.describe(config, CELLS),
-        descriptions={v: C.describe_variant(v, config) for v in config["variants"]},
-        policy_values={f"{c.method}/{c.variant}": policy_value(c.method, C.resolve(config, c)) for c in CELLS},
+        about=lambda wildcards: C.describe(config, CELLS),
+        descriptions=lambda wildcards: {v: C.describe_variant(v, config) for v in config["variants"]},
+        policy_values=policy_values_of(CELLS),
     threads: 1
     resources:
         mem_mb=2000,
@@ -170,11 +170,11 @@ rule screen:
     params:
         rule=config.get("screen"),
         final_evals=config["eval"]["final_evals"],
-        expected=lambda wildcards: planned_runs(config),  # resolved only when the rule is in the DAG
+        expected=lambda wildcards: planned_runs(config),
         title=f"Scale or reading: the screen ({NAME})",
-        about=C.describe(config, CELLS),
-        descriptions={f"{c.method}/{c.variant}": C.describe_variant(c.variant, config) for c in CELLS},
-        policy_values={f"{c.method}/{c.variant}": policy_value(c.method, C.resolve(config, c)) for c in CELLS},
+        about=lambda wildcards: C.describe(config, CELLS),
+        descriptions=lambda wildcards: {f"{c.method}/{c.variant}": C.describe_variant(c.variant, config) for c in CELLS},
+        policy_values=policy_values_of(CELLS),
     threads: 1
     resources:
         mem_mb=2000,
@@ -199,12 +199,12 @@ rule confirmation:
     params:
         rule={**(config.get("screen") or {}), **(config.get("confirmation") or {})},
         datasets=config["datasets"],
-        expected=lambda wildcards: planned_runs(config),  # resolved only when the rule is in the DAG
+        expected=lambda wildcards: planned_runs(config),
         final_evals=config["eval"]["final_evals"],
         title=f"Scale or reading: the confirmation ({NAME})",
-        about=C.describe(config, CELLS),
-        descriptions={c.variant: C.describe_variant(c.variant, config) for c in CELLS},
-        policy_values={f"{c.method}/{c.variant}": policy_value(c.method, C.resolve(config, c)) for c in CELLS},
+        about=lambda wildcards: C.describe(config, CELLS),
+        descriptions=lambda wildcards: {c.variant: C.describe_variant(c.variant, config) for c in CELLS},
+        policy_values=policy_values_of(CELLS),
     threads: 1
     resources:
         mem_mb=2000,

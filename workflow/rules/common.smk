@@ -75,6 +75,13 @@ def analysis_of(cells):
     return [str(RECORDS.analysis(cell)) for cell in cells]
 
 
+# used by analysis.smk: the reports' words and values per cell, as input functions, so that a config's cells
+# are resolved only when a report that reads them is in the DAG (not at parse time for every config)
+def policy_values_of(cells):
+    """The value each cell's policy reads (`policy_value`), keyed 'method/variant'."""
+    return lambda w: {f"{c.method}/{c.variant}": policy_value(c.method, C.resolve(config, c)) for c in cells}
+
+
 # used by figures.smk
 def figure_evals(fig):
     """A figure's runs, one per cell of its sweep (a point equal to Table 1's cell reads that run), as an input
